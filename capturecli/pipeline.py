@@ -18,7 +18,7 @@ from typing import Any, Literal, NamedTuple
 from capturecli import __version__
 from capturecli.errors import BadInput, CaptureError, Infeasible, StageFailed
 from capturecli.jsonio import to_jsonable, write_json_atomic
-from capturecli.scenario import Scenario, scenario_hash
+from capturecli.scenario import Scenario, planning_hash, scenario_hash
 
 StageName = Literal["optimise-postcontact", "plan-precontact", "simulate-contact", "replay"]
 STAGES: tuple[StageName, ...] = ("optimise-postcontact", "plan-precontact", "simulate-contact", "replay")
@@ -26,6 +26,7 @@ ARTIFACTS: dict[str, str] = {"optimise-postcontact": "post.mcap", "plan-preconta
                              "simulate-contact": "sim.mcap", "replay": "capture.rrd"}
 REQUIRES: dict[str, tuple[str, ...]] = {"simulate-contact": ("plan-precontact", "optimise-postcontact")}
 MANIFEST = "pipeline.json"
+PLANNING_STAGES = frozenset({"optimise-postcontact", "plan-precontact"})  # they read the planning hash's part
 Status = Literal["ok", "up to date", "infeasible", "failed", "skipped"]
 
 
@@ -169,7 +170,9 @@ def run_stages(
             continue
         inputs = [produced[r] for r in STAGES[:STAGES.index(stage)]] if stage == "replay" else []
         digests = {p.name: content_digest(p) for p in ([produced[r] for r in REQUIRES.get(stage, ())] + inputs) if p}
-        key = {"tool_version": __version__, "scenario_hash": scenario_hash(s), "params": options.params(stage),
+        key = {"tool_version": __version__,
+               "scenario_hash": planning_hash(s) if stage in PLANNING_STAGES else scenario_hash(s),
+               "params": options.params(stage),
                "inputs": digests}
         entry = manifest.get(stage, {})
         if (not force and artifact.is_file() and all(entry.get(k) == to_jsonable(v) for k, v in key.items())

@@ -202,14 +202,16 @@ def load_model(path: str | Path, cls: type[M], what: str = "file") -> M:
     return validate_data(data, cls, str(p), node, what)
 
 
-def canonical_json(model: BaseModel) -> str:
-    """The model's full content (defaults included) as canonical JSON: the basis of content hashes."""
-    return json.dumps(model.model_dump(mode="json"), sort_keys=True, separators=(",", ":"), allow_nan=True)
+def canonical_json(model: BaseModel, exclude: set[str] | None = None) -> str:
+    """The model's full content (defaults included; top-level fields in `exclude` left out) as canonical JSON:
+    the basis of content hashes."""
+    data = model.model_dump(mode="json", exclude=exclude)
+    return json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=True)
 
 
-def content_hash(model: BaseModel) -> str:
+def content_hash(model: BaseModel, exclude: set[str] | None = None) -> str:
     """sha256 (hex) of the canonical JSON: equal for equal content, whatever the YAML's layout."""
-    return hashlib.sha256(canonical_json(model).encode()).hexdigest()
+    return hashlib.sha256(canonical_json(model, exclude).encode()).hexdigest()
 
 
 def to_yaml(model: BaseModel) -> str:

@@ -16,3 +16,15 @@ def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[
     return subprocess.run(
         [sys.executable, "-m", "capturecli", *args], capture_output=True, text=True, cwd=cwd or ROOT
     )
+
+
+def with_sections(s, **sections):  # type: ignore[no-untyped-def]
+    """Scenario `s` with top-level sections replaced (as YAML, so problems come back as the loader's BadInput
+    with field paths and lines)."""
+    import yaml
+
+    from capturecli.scenario import scenario_from_text
+
+    data = s.model_dump(mode="json")
+    data.update(sections)
+    return scenario_from_text(yaml.safe_dump(data, sort_keys=False), source="<test scenario>")

@@ -23,3 +23,8 @@ SIMULATION_LOG = ArtifactKind("simulation-log", 1, "capture simulate-contact")
 KINDS: dict[str, ArtifactKind] = {
     k.name: k for k in (SCENE_TIMELINE, PRECONTACT_PLAN, POSTCONTACT_TRAJECTORY, POSTCONTACT_REPORT, SIMULATION_LOG)
 }
+
+# Kinds made by the planning stages: they record (and are checked against) the scenario's planning hash,
+# which leaves out what only the simulation reads (scenario.SIMULATION_SECTIONS).
+PLANNING_KINDS = frozenset({SCENE_TIMELINE.name, PRECONTACT_PLAN.name, POSTCONTACT_TRAJECTORY.name,
+                            POSTCONTACT_REPORT.name})

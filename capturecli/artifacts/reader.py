@@ -15,7 +15,7 @@ from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 from capturecli import __version__
-from capturecli.artifacts.kinds import KINDS
+from capturecli.artifacts.kinds import KINDS, PLANNING_KINDS
 from capturecli.artifacts.writer import (
     CAPTURE_METADATA,
     CONTENT_METADATA,
@@ -23,7 +23,7 @@ from capturecli.artifacts.writer import (
     SUMMARY_METADATA,
 )
 from capturecli.errors import BadInput
-from capturecli.scenario import Scenario, scenario_from_text, scenario_hash
+from capturecli.scenario import Scenario, planning_hash, scenario_from_text, scenario_hash
 
 
 @dataclass(frozen=True)
@@ -147,7 +147,7 @@ def open_artifact(
             f"version {known.version}; re-run `{known.produced_by}` to regenerate it."
         )
     if scenario is not None:
-        expected = scenario_hash(scenario)
+        expected = planning_hash(scenario) if art_kind in PLANNING_KINDS else scenario_hash(scenario)
         if cap.get("scenario_hash") != expected:
             raise BadInput(
                 f"{p}: made from scenario {cap.get('scenario_name')!r} (hash {cap.get('scenario_hash', '?')[:12]}), "

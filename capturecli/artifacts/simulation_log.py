@@ -22,7 +22,7 @@ from capturecli.artifacts.precontact_plan import PalmPoses
 from capturecli.artifacts.reader import open_artifact
 from capturecli.artifacts.writer import ArtifactWriter
 from capturecli.scenario import Scenario
-from capturecli.spatial import Array, rotation_from_quat_wxyz
+from capturecli.spatial import Array, quat_wxyz_from_rotation, rotation_from_quat_wxyz
 
 ARMS = ("left", "right")
 PHASE_NAMES = ("precontact", "approach", "squeeze", "postcontact")  # phase code i is PHASE_NAMES[i]
@@ -37,6 +37,7 @@ RELATIVE_FORCE_TOPIC = "/sim/relative_force"
 ERRORS_TOPIC = "/sim/errors"
 PHASE_TOPIC = "/sim/phase"
 EVENTS_TOPIC = "/sim/events"
+ESTIMATE_TOPIC = "/sim/object_estimate"
 
 SimJoints = message_type("capture.SimJoints", [
     ("t_s", "double"), ("phase", "int64"), ("q_rad", "double[]"), ("qd_rad_s", "double[]"),
@@ -54,6 +55,11 @@ TrackingErrors = message_type("capture.TrackingErrors", [
     ("box_position_error_m", "double[]"), ("box_position_error_norm_m", "double"),
 ])
 PhaseMarker = message_type("capture.PhaseMarker", [("t_s", "double"), ("phase", "string")])
+ObjectEstimateRow = message_type("capture.ObjectEstimate", [
+    ("t_s", "double"), ("position_m", "double[]"), ("quat_wxyz", "double[]"), ("linear_velocity_m_s", "double[]"),
+    ("angular_velocity_rad_s", "double[]"), ("position_std_m", "double[]"), ("velocity_std_m_s", "double[]"),
+    ("orientation_std_rad", "double[]"),
+])
 SimEvent = message_type("capture.SimEvent", [("t_s", "double"), ("kind", "string"), ("arm", "string"),
                                               ("detail", "string")])
 
@@ -65,6 +71,38 @@ class LoggedEvent(NamedTuple):
     kind: str
     arm: str
     detail: str
+
+
+@dataclass
+class EstimateRecord:
+    """The object estimate the controller acted on, at the control instants (W; NaN before the first
+    measurement arrived): pose, twist and the standard deviations from the filter's covariance (per axis;
+    orientation: of the world rotation-vector error)."""
+
+    position_m: Array  # (n, 3)
+    quat_wxyz: Array  # (n, 4)
+    twist: Array  # (n, 6) [v; omega]
+    position_std_m: Array  # (n, 3)
+    velocity_std_m_s: Array  # (n, 3)
+    orientation_std_rad: Array  # (n, 3)
+
+    @classmethod
+    def empty(cls, n: int) -> EstimateRecord:
+        def nan(k: int) -> Array:
+            return np.full((n, k), np.nan)
+
+        return cls(nan(3), nan(4), nan(6), nan(3), nan(3), nan(3))
+
+    def record(self, k: int, e: Any) -> None:
+        """Row k from an estimation.kalman.ObjectEstimate."""
+        self.position_m[k], self.quat_wxyz[k] = e.p_world_m, quat_wxyz_from_rotation(e.R_world)
+        self.twist[k, :3], self.twist[k, 3:] = e.v_world_m_s, e.w_world_rad_s
+        self.position_std_m[k] = np.sqrt(np.diag(e.P_position)[:3])
+        self.velocity_std_m_s[k] = np.sqrt(np.diag(e.P_position)[3:])
+        self.orientation_std_rad[k] = np.sqrt(np.diag(e.P_orientation)[:3])
+
+    def slice(self, sl: slice) -> EstimateRecord:
+        return EstimateRecord(*(getattr(self, f)[sl] for f in self.__dataclass_fields__))
 
 
 @dataclass
@@ -99,6 +137,7 @@ class SimulationRecord:
     master_error: Array
     relative_error: Array
     events: list[Any] = field(default_factory=list)  # LoggedEvent-like (t_s, kind, arm, detail)
+    estimate: EstimateRecord | None = None  # with an object sensor (sensing.object_pose)
 
     @property
     def box_position_error_m(self) -> Array:
@@ -130,6 +169,12 @@ def write_simulation_channels(w: ArtifactWriter, r: SimulationRecord, box_size_m
     w.write_rows(ERRORS_TOPIC, TrackingErrors, t, master_pose_error=r.master_error,
                  relative_pose_error=r.relative_error, box_position_error_m=e,
                  box_position_error_norm_m=np.linalg.norm(e, axis=1))
+    if r.estimate is not None:
+        est, seen = r.estimate, np.isfinite(r.estimate.position_m[:, 0])
+        w.write_rows(ESTIMATE_TOPIC, ObjectEstimateRow, t[seen], position_m=est.position_m[seen],
+                     quat_wxyz=est.quat_wxyz[seen], linear_velocity_m_s=est.twist[seen, :3],
+                     angular_velocity_rad_s=est.twist[seen, 3:], position_std_m=est.position_std_m[seen],
+                     velocity_std_m_s=est.velocity_std_m_s[seen], orientation_std_rad=est.orientation_std_rad[seen])
     starts = np.flatnonzero(np.r_[True, np.diff(r.phase) != 0])
     w.write_rows(PHASE_TOPIC, PhaseMarker, t[starts], phase=[PHASE_NAMES[int(p)] for p in r.phase[starts]])
     ev = sorted(r.events, key=lambda e: e.t_s)
@@ -167,6 +212,15 @@ def read_simulation_log(path: str | Path, scenario: Scenario | None = None) -> t
     ev = a.table(EVENTS_TOPIC) if a.channels[EVENTS_TOPIC].message_count else {"t_s": []}
     events = [LoggedEvent(float(ev["t_s"][i]), str(ev["kind"][i]), str(ev["arm"][i]), str(ev["detail"][i]))
               for i in range(len(ev["t_s"]))]
+    estimate = None
+    if ESTIMATE_TOPIC in a.channels and a.channels[ESTIMATE_TOPIC].message_count:
+        e = a.table(ESTIMATE_TOPIC)
+        estimate = EstimateRecord.empty(j["t_s"].size)
+        rows = np.searchsorted(j["t_s"], e["t_s"])
+        estimate.position_m[rows], estimate.quat_wxyz[rows] = e["position_m"], e["quat_wxyz"]
+        estimate.twist[rows] = np.column_stack([e["linear_velocity_m_s"], e["angular_velocity_rad_s"]])
+        estimate.position_std_m[rows], estimate.velocity_std_m_s[rows] = e["position_std_m"], e["velocity_std_m_s"]
+        estimate.orientation_std_rad[rows] = e["orientation_std_rad"]
     record = SimulationRecord(
         t_s=j["t_s"], phase=j["phase"].astype(int), q_rad=j["q_rad"], qd_rad_s=j["qd_rad_s"], q_cmd_rad=j["q_cmd_rad"],
         qd_cmd_rad_s=j["qd_cmd_rad_s"], palm_position_m={x: p[f"{x}_position_m"] for x in ARMS},
@@ -176,5 +230,6 @@ def read_simulation_log(path: str | Path, scenario: Scenario | None = None) -> t
         wrench_measured={x: wr[f"{x}_measured"] for x in ARMS}, wrench_contact={x: wr[f"{x}_contact"] for x in ARMS},
         peak_force_n={x: wr[f"{x}_peak_force_n"] for x in ARMS}, F_r=rf["f_r"], F_rd=rf["f_rd"], dx_r=rf["dx_r"],
         master_error=er["master_pose_error"], relative_error=er["relative_pose_error"], events=events,
+        estimate=estimate,
     )
     return record, a.summary

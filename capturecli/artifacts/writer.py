@@ -27,10 +27,10 @@ from mcap.writer import Writer as McapWriter
 from mcap_protobuf.schema import build_file_descriptor_set
 
 from capturecli import __version__
-from capturecli.artifacts.kinds import ArtifactKind
+from capturecli.artifacts.kinds import PLANNING_KINDS, ArtifactKind
 from capturecli.fileio import atomic_file
 from capturecli.jsonio import to_json
-from capturecli.scenario import Scenario, scenario_hash
+from capturecli.scenario import Scenario, planning_hash, scenario_hash
 from capturecli.yamlio import to_yaml
 
 CAPTURE_METADATA = "capture"
@@ -99,7 +99,7 @@ class ArtifactWriter:
             "schema_version": str(self.kind.version),
             "tool_version": __version__,
             "scenario_name": s.name,
-            "scenario_hash": scenario_hash(s),
+            "scenario_hash": planning_hash(s) if self.kind.name in PLANNING_KINDS else scenario_hash(s),
             "seed": str(s.seed),
             "params": to_json(self.params),
             "command": self.command,

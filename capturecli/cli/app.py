@@ -8,7 +8,7 @@ import traceback
 import typer
 
 from capturecli import __version__
-from capturecli.cli import basic, contact, postcontact, precontact, replay, run, sweep
+from capturecli.cli import basic, contact, postcontact, precontact, replay, robustness, run, sweep
 from capturecli.cli.common import err_console
 from capturecli.errors import EXIT_FAILED, CaptureError
 
@@ -44,7 +44,7 @@ def _root(
     """Plan, optimise and simulate a dual-arm robot capturing a heavy moving object."""
 
 
-for _module in (basic, postcontact, precontact, contact, replay, run, sweep):
+for _module in (basic, postcontact, precontact, contact, replay, run, sweep, robustness):
     _module.register(app)
 
 

@@ -19,6 +19,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from capturecli.contact.box_motion import BoxState, master_reference, net_force_world_desired
 from capturecli.contact.impedance import (
     DiscreteImpedance,
     ImpedanceGains,
@@ -91,10 +92,13 @@ class CoordinatedController:
         self._data_cmd = arm_model.new_data()
         self._data_meas = arm_model.new_data()
 
-    def step(self, k: int, q_measured_rad: Array, W_master: Array, W_slave: Array) -> ControlOutput:
-        """Control step at reference instant k: measured joint angles (12,) and each palm's measured wrench on
-        the box (6,: about its palm origin, in its palm frame) in; the commanded motion over the period out."""
+    def step(self, k: int, q_measured_rad: Array, W_master: Array, W_slave: Array, box: BoxState) -> ControlOutput:
+        """Control step at reference instant k: measured joint angles (12,), each palm's measured wrench on
+        the box (6,: about its palm origin, in its palm frame) and the box motion the master rides on (the
+        prediction or estimate during contact, the desired trajectory after) in; the commanded motion over the
+        period out."""
         r, model = self.refs, self.arm_model.model
+        ref = master_reference(r, k, box)
         # Commanded angles: Jacobians and the relative pose the kinematic loop closes on.
         dc = self._data_cmd
         pin.computeJointJacobians(model, dc, self.q_cmd)
@@ -115,13 +119,13 @@ class CoordinatedController:
             lift = LiftOffset(0.0, 0.0)
         elif self.lift.active[k]:
             f_up = E_UP_WORLD @ net_palm_force_world(Ra_m, W_master, Tb_m.rotation, W_slave)
-            lift = self.lift.step(k, float(E_UP_WORLD @ r.net_force_world_d[k]), float(f_up))
+            lift = self.lift.step(k, float(E_UP_WORLD @ net_force_world_desired(r, k, box.R_world)), float(f_up))
         else:  # outside the load transfer the offset is held (the force error is not used)
             lift = self.lift.step(k, 0.0, 0.0)
-        R_Wd = r.R_world_master[k]
-        e_a = master_pose_error(Ra_c, Ta_c.translation, R_Wd, r.p_world_master_m[k] + lift.dz_m * E_UP_WORLD)
+        R_Wd = ref.R_world
+        e_a = master_pose_error(Ra_c, Ta_c.translation, R_Wd, ref.p_world_m + lift.dz_m * E_UP_WORLD)
         R_ad = Ra_c.T @ R_Wd
-        tw = r.twist_master_local[k]
+        tw = ref.twist_local
         v_d = tw[:3] + lift.rate_m_s * (R_Wd.T @ E_UP_WORLD) if lift.rate_m_s else tw[:3]  # desired palm frame
         xdot_ad = np.concatenate([R_ad @ v_d, R_ad @ tw[3:]]) + self.k_master * e_a  # eq 3's task
         F_r = relative_operational_force(W_master, W_slave, Ra_m.T @ Tb_m.rotation,

@@ -20,6 +20,7 @@ class CaptureMetrics(NamedTuple):
 
     success: bool
     failure: str  # the first failure, '' if none
+    failure_kind: str  # what failed first: an event kind, 'incomplete', 'not_held' or a criterion of `success`
     completed: bool  # the simulation ran to the end of post-contact
     first_contact_s: float
     peak_impact_force_n: float  # largest palm force within simulation.impact_window_s of first contact
@@ -31,6 +32,7 @@ class CaptureMetrics(NamedTuple):
     relative_force_max_error_n: float  # normal component, from first contact to the end of contact
     relative_force_rms_error_post_n: float  # normal component during post-contact
     relative_force_max_error_post_n: float
+    squeeze_max_error_n: float  # normal component, from the end of the force ramp to the end of post-contact
     peak_palm_force_n: float  # largest palm force (each palm's force norm, every physics step), contact + post
     peak_palm_force_switch_n: float  # the same, around the switch to post-contact
     max_box_tracking_error_post_mm: float
@@ -62,8 +64,20 @@ def _rms(x: Array) -> float:
     return float(np.sqrt(np.mean(x * x))) if x.size else float("nan")
 
 
-def capture_metrics(s: Scenario, log: SimulationLog, p_world_goal_m: Array) -> CaptureMetrics:
-    """The figures of a log against its scenario; p_world_goal_m: where the box should end (W)."""
+def goal_in_world(s: Scenario, log: SimulationLog) -> Array:
+    """Where the box should end (W): frame P's origin, the box's centroid when post-contact starts (as it
+    really is in the physics), plus the scenario's post-contact goal; NaN if the run never got there."""
+    post = np.flatnonzero(log.phase == Phase.POSTCONTACT)
+    if not post.size:
+        return np.full(3, np.nan)
+    return log.box_position_m[post[0]] + np.asarray(s.postcontact.goal.position_m)
+
+
+def capture_metrics(s: Scenario, log: SimulationLog, p_world_goal_m: Array | None = None) -> CaptureMetrics:
+    """The figures of a log against its scenario; p_world_goal_m: where the box should end (W; default
+    `goal_in_world`)."""
+    if p_world_goal_m is None:
+        p_world_goal_m = goal_in_world(s, log)
     t, ph = log.t_s, log.phase
     events = log.events
     failures = [e for e in events if e.is_failure]
@@ -104,23 +118,18 @@ def capture_metrics(s: Scenario, log: SimulationLog, p_world_goal_m: Array) -> C
     R_goal = rotation_from_rpy(s.postcontact.goal.rpy_rad)
     final_p = float(np.linalg.norm(log.box_position_m[-1] - p_world_goal_m)) * 1e3
     final_R = float(np.degrees(np.linalg.norm(rotation_log(R_goal.T @ R[-1]))))
-    touching = {a: bool(log.wrench_measured[a][-1, 2] > s.simulation.contact_force_n) for a in ARMS}
+    touching = {a: bool(log.wrench_contact[a][-1, 2] > s.simulation.contact_force_n) for a in ARMS}
     held_at_end = all(touching.values())
-    success = (not failures) and completed and held_at_end and final_p <= s.simulation.goal_tolerance_m * 1e3
     switch = (t >= s.phases.contact_end_s + SWITCH_WINDOW_S[0]) & (t <= s.phases.contact_end_s + SWITCH_WINDOW_S[1])
-    if failures:
-        failure = failures[0].detail
-    elif not completed:
-        failure = f"the simulation stopped at t = {t[-1]:.2f} s"
-    elif not held_at_end:
-        failure = "the box is not held at the end"
-    elif final_p > s.simulation.goal_tolerance_m * 1e3:
-        failure = f"the box ends {final_p:.1f} mm from its goal"
-    else:
-        failure = ""
+    track_mm = float(np.max(e_p[post]) * 1e3) if post.any() else float("nan")
+    squeeze_window = (t >= t_ramp_end - 1e-9) & (ph >= Phase.APPROACH)
+    squeeze_err = float(np.max(np.abs(err_z[squeeze_window]))) if squeeze_window.any() else float("nan")
+    kind, failure = _first_failure(s, failures, completed, t, held_at_end, final_p, final_R, track_mm, squeeze_err,
+                                   target)
     return CaptureMetrics(
-        success=bool(success),
+        success=not kind,
         failure=failure,
+        failure_kind=kind,
         completed=completed,
         first_contact_s=t_first,
         peak_impact_force_n=_peak(log, impact),
@@ -132,9 +141,10 @@ def capture_metrics(s: Scenario, log: SimulationLog, p_world_goal_m: Array) -> C
         relative_force_max_error_n=float(np.max(np.abs(err_z[window]))) if window.any() else float("nan"),
         relative_force_rms_error_post_n=_rms(err_z[post]),
         relative_force_max_error_post_n=float(np.max(np.abs(err_z[post]))) if post.any() else float("nan"),
+        squeeze_max_error_n=squeeze_err,
         peak_palm_force_n=_peak(log, in_contact),
         peak_palm_force_switch_n=_peak(log, switch),
-        max_box_tracking_error_post_mm=float(np.max(e_p[post]) * 1e3) if post.any() else float("nan"),
+        max_box_tracking_error_post_mm=track_mm,
         rms_box_tracking_error_post_mm=_rms(e_p[post]) * 1e3,
         max_box_rotation_error_post_deg=float(np.max(e_R[post])) if post.any() else float("nan"),
         box_slip_mm=float(np.max(slip) * 1e3) if slip.size else float("nan"),
@@ -144,3 +154,29 @@ def capture_metrics(s: Scenario, log: SimulationLog, p_world_goal_m: Array) -> C
         platform_load_at_switch_n=_at(log, log.platform_load_n, s.phases.contact_end_s),
         lift_offset_mm=_at(log, log.lift_offset_m, s.phases.contact_end_s) * 1e3,
     )
+
+
+def _first_failure(s: Scenario, failures: list, completed: bool, t: Array, held_at_end: bool, final_mm: float,
+                   final_deg: float, track_mm: float, squeeze_err_n: float, target_n: float) -> tuple[str, str]:
+    """(kind, sentence) of the first unmet condition of success (scenario section `success`), ('', '') if
+    every one is met."""
+    c = s.success
+    if failures:
+        return failures[0].kind, failures[0].detail
+    if not completed:
+        return "incomplete", f"the simulation stopped at t = {t[-1]:.2f} s"
+    if not held_at_end:
+        return "not_held", "the box is not held at the end"
+    checks = (
+        ("final_position", final_mm, c.final_position_m * 1e3, "mm", "the box ends {v:.1f} mm from its goal"),
+        ("final_orientation", final_deg, np.degrees(c.final_orientation_rad), "deg",
+         "the box ends {v:.2f} deg from its goal orientation"),
+        ("tracking", track_mm, c.max_tracking_error_m * 1e3, "mm",
+         "the box strays {v:.2f} mm from its trajectory during post-contact"),
+        ("squeeze", squeeze_err_n, c.max_squeeze_error_fraction * target_n, "N",
+         "the squeeze is off its target by up to {v:.1f} N"),
+    )
+    for kind, value, limit, unit, sentence in checks:
+        if not np.isfinite(value) or value > limit:
+            return kind, f"{sentence.format(v=value)} (success allows {limit:.3g} {unit})"
+    return "", ""

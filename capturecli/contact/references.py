@@ -1,9 +1,14 @@
-"""What the controller tracks, precomputed on the control grid: the grasp, the master palm's pose and twist,
-the desired relative pose and rate, the desired relative force, and the box pose they imply.
+"""What the controller tracks, precomputed on the control grid from the end of pre-contact: the grasp, the
+master palm's placement relative to the box and its rate, the desired relative pose and rate, the desired
+relative force and palm wrenches, and the desired box motion after contact.
+
+The master palm's world reference is composed at each step from the box motion it rides on (box_motion.py):
+the prediction or the estimate during contact, the desired trajectory afterwards. Every rate here is the
+analytic derivative of its pose (no finite differences).
 
 Timeline (scenario phases): pre-contact ends at T = phases.precontact_end_s with the palms `standoff_m`
 off their faces; approach [T, T + approach_duration_s]: both palms close in along their normals while
-following the riding box (fifth-order blend); squeeze: the desired relative force ramps (fifth order, the
+riding the box (fifth-order blend); squeeze: the desired relative force ramps (fifth order, the
 paper's section IV) from zero to the one of the first post-contact wrenches over force_ramp_duration_s,
 then holds until contact_end_s; load transfer: over the last load_transfer_s of contact the wrench
 feedforward blends to the first post-contact pair (the controller's force loop, load_transfer.py, raises
@@ -20,16 +25,15 @@ import numpy as np
 import pinocchio as pin
 
 from capturecli.artifacts.postcontact_trajectory import ObjectTrajectory, PostcontactTrajectory
+from capturecli.contact.box_motion import BoxState, riding_box_states
 from capturecli.contact.relative import internal_wrench_pair, relative_operational_force
 from capturecli.errors import BadInput
-from capturecli.interpolation import quintic_blend, quintic_ramp
+from capturecli.interpolation import quintic_blend, quintic_blend_rates, quintic_ramp
 from capturecli.robot.grasp import contact_frame, palm_in_object, palm_rotation_in_object
 from capturecli.robot.model import DualArm, palm_placement
 from capturecli.scenario import Scenario
-from capturecli.scenario.env import frame_P_origin_world_m, object_pose_riding, object_twist_riding
-from capturecli.spatial import Array, euler_rate_matrix, rotation_exp, rotation_from_rpy, rotation_log
-
-FINITE_DIFFERENCE_S = 1e-5
+from capturecli.scenario.env import frame_P_origin_world_m
+from capturecli.spatial import Array, euler_rate_matrix, rotation_from_rpy
 
 
 class Phase(IntEnum):
@@ -64,19 +68,24 @@ def palm_roll(s: Scenario, arm: str, R_O_palm: Array) -> float:
     return float(np.arctan2(x @ R0[:, 1], x @ R0[:, 0]))
 
 
-def grasp_from_posture(s: Scenario, arm_model: DualArm, q_precontact_rad: Array) -> Grasp:
-    """The grasp the plan set up: each palm's placement on the box at the end of pre-contact."""
-    t = s.phases.precontact_end_s
-    p_o, R_o = (a[0] for a in object_pose_riding(s, t))
-    T_W_O = pin.SE3(R_o, p_o)
+def grasp_from_posture(s: Scenario, arm_model: DualArm, q_precontact_rad: Array, T_world_object: pin.SE3 | None = None,
+                       *, check: bool = True) -> Grasp:
+    """The grasp the plan set up: each palm's placement on the box at the end of pre-contact.
+
+    T_world_object: where the box is then (default: the scenario's prediction). check: refuse (BadInput) a
+    posture that does not face the box; a closed-loop run passes False (a miss is the capture's failure)."""
+    if T_world_object is None:
+        b = riding_box_states(s, np.array([s.phases.precontact_end_s])).at(0)
+        T_world_object = pin.SE3(b.R_world, b.p_world_m)
+    T_O_W = T_world_object.inverse()
     data = arm_model.new_data()
     pre, contact, roll = {}, {}, {}
     for arm in ("left", "right"):
-        T_pre = T_W_O.inverse() * palm_placement(arm_model, data, q_precontact_rad, arm)
+        T_pre = T_O_W * palm_placement(arm_model, data, q_precontact_rad, arm)
         c = contact_frame(s, arm)
         along = float(c.normal_in @ T_pre.rotation[:, 2])
         gap = float(c.normal_in @ (c.point_m - T_pre.translation))
-        if along < 0.97 or not -0.01 < gap < s.contact.standoff_m + 0.05:
+        if check and (along < 0.97 or not -0.01 < gap < s.contact.standoff_m + 0.05):
             raise BadInput(
                 f"the pre-contact plan does not end facing the box: the {arm} palm's normal is "
                 f"{np.degrees(np.arccos(np.clip(along, -1, 1))):.1f} deg off the {s.contact.palm(arm).face} face's "
@@ -93,51 +102,77 @@ def grasp_from_posture(s: Scenario, arm_model: DualArm, q_precontact_rad: Array)
 class ReferenceTrack(NamedTuple):
     """References at the n control instants t_s (from the end of pre-contact to the end of post-contact).
 
-    Master palm: pose (p (n, 3), R (n, 3, 3)) in W and its twist in its own (desired) frame (n, 6).
-    Relative: slave palm in the master palm frame (R_ab (n, 3, 3), p_ab (n, 3)), its rate [d/dt p_ab;
+    Master palm relative to the box (frame O): placement (p (n, 3), R (n, 3, 3)), the rate of p in O and its
+    angular velocity relative to the box, in O; the velocity-match offset of its world reference (e_p, e_w:
+    world, with their rates). Relative: slave palm in the master palm frame (R_ab, p_ab), its rate [d/dt p_ab;
     omega_b - omega_a] in frame a (n, 6), and the desired relative force F_rd (n, 6) in frame a.
     Desired palm wrenches on the box W_{master,slave}_d (n, 6), about each palm origin in its palm frame:
     during contact the internal pair of F_rd's force-controlled part (the platform carries the box),
-    afterwards the optimised pair.
-    Box: desired pose in W (p (n, 3), R (n, 3, 3)) and twist in W [v; omega] (n, 6).
-    Load transfer: the instants of it (n,) bool, and the desired palms' net force on the box (n, 3), N, W
-    (from the desired wrench pair and the desired palm rotations), which its force loop tracks."""
+    afterwards the optimised pair. net_force_object_d (n, 3): the desired palms' net force on the box, in O.
+    Box (W): the motion the master rides on, (p, R, twist [v; omega]); the scenario's prediction in contact
+    rows (the simulation overwrites them with what it used) and the desired trajectory in post-contact rows.
+    Load transfer: its instants (n,) bool."""
 
     t_s: Array
     phase: Array  # (n,) int, Phase
-    p_world_master_m: Array
-    R_world_master: Array
-    twist_master_local: Array
+    p_object_master_m: Array
+    R_object_master: Array
+    v_object_master_m_s: Array
+    w_object_master_rad_s: Array
+    e_p_m: Array
+    e_w_rad: Array
+    e_p_rate_m_s: Array
+    e_w_rate_rad_s: Array
     R_ab: Array
     p_ab_m: Array
     xdot_rd: Array
     F_rd: Array
     W_master_d: Array
     W_slave_d: Array
+    net_force_object_d: Array
     p_world_box_m: Array
     R_world_box: Array
     twist_world_box: Array
     t_ramp_s: tuple[float, float]
     load_transfer: Array
-    net_force_world_d: Array
+
+    def box(self, k: int) -> BoxState:
+        """Row k's box motion (W)."""
+        tw = self.twist_world_box[k]
+        return BoxState(self.p_world_box_m[k], self.R_world_box[k], tw[:3], tw[3:])
 
 
-def _palm_in_box_during_approach(grasp: Grasp, arm: str, blend: Array) -> tuple[Array, Array]:
-    """T_O_palm while approaching: translation and rotation blended from pre-contact to contact."""
+class PalmInBox(NamedTuple):
+    """A palm's placement in the box frame O over the approach and its rates (all in O): p (n, 3), R (n, 3, 3),
+    dp/dt (n, 3), angular velocity relative to the box (n, 3)."""
+
+    p_m: Array
+    R: Array
+    v_m_s: Array
+    w_rad_s: Array
+
+
+def palm_in_box(grasp: Grasp, arm: str, s_blend: Array, s_rate_1_s: Array) -> PalmInBox:
+    """T_O_palm(b) = (p_pre + b (p_contact - p_pre), R_pre exp(b phi)), b = quintic_blend(s), from the
+    pre-contact to the contact placement; with s' = s_rate_1_s, the rates are b' s' times the step
+    (position) and R_pre phi b' s' (angular velocity in O: exp(b phi) phi = phi)."""
     T0, T1 = grasp.T_O_pre[arm], grasp.T_O_contact[arm]
-    p = T0.translation[None, :] + blend[:, None] * (T1.translation - T0.translation)[None, :]
+    b = quintic_blend(s_blend)
+    db = quintic_blend_rates(s_blend)[0] * s_rate_1_s
+    dp = T1.translation - T0.translation
     phi = pin.log3(T0.rotation.T @ T1.rotation)
-    R = np.stack([T0.rotation @ pin.exp3(b * phi) for b in blend])
-    return p, R
+    p = T0.translation[None, :] + b[:, None] * dp[None, :]
+    R = np.stack([T0.rotation @ pin.exp3(bi * phi) for bi in b])
+    return PalmInBox(p, R, db[:, None] * dp[None, :], db[:, None] * (T0.rotation @ phi)[None, :])
 
 
-def box_trajectory_in_world(traj: ObjectTrajectory, p_W_P_m: Array, t_s: Array) -> tuple[Array, Array, Array]:
+def box_trajectory_in_world(traj: ObjectTrajectory, p_W_P_m: Array, t_s: Array) -> BoxState:
     """Desired box pose and world twist at t_s from the post-contact trajectory (positions in frame P with
-    origin p_W_P_m and the world's axes, Z-Y-X Euler angles): (p (n, 3), R (n, 3, 3), twist [v; w] (n, 6))."""
+    origin p_W_P_m and the world's axes, Z-Y-X Euler angles)."""
     x = np.column_stack([np.interp(t_s, traj.t_s, traj.x[:, i]) for i in range(6)])
     xd = np.column_stack([np.interp(t_s, traj.t_s, traj.xdot[:, i]) for i in range(6)])
     w = np.einsum("nij,nj->ni", euler_rate_matrix(x[:, 3:]), xd[:, 3:])
-    return p_W_P_m[None, :] + x[:, :3], rotation_from_rpy(x[:, 3:]), np.column_stack([xd[:, :3], w])
+    return BoxState(p_W_P_m[None, :] + x[:, :3], rotation_from_rpy(x[:, 3:]), xd[:, :3], w)
 
 
 def desired_wrench_pair(traj: ObjectTrajectory, grasp: Grasp, t_s: Array) -> tuple[Array, Array]:
@@ -170,6 +205,12 @@ def _relative_force(W_a: Array, W_b: Array, R_ab: Array, p_ab: Array) -> Array:
     return np.stack([relative_operational_force(a, b, R_ab, p_ab) for a, b in zip(W_a, W_b, strict=True)])
 
 
+def net_force_object(grasp: Grasp, W_a: Array, W_b: Array) -> Array:
+    """The palms' net force on the box (n, 3), N, in O, from wrench pairs in the palms' contact frames."""
+    R_a, R_b = grasp.T_O_contact[grasp.master].rotation, grasp.T_O_contact[grasp.slave].rotation
+    return W_a[:, :3] @ R_a.T + W_b[:, :3] @ R_b.T
+
+
 def frame_P_origin(s: Scenario, post: PostcontactTrajectory) -> Array:
     """Origin of frame P in W: from the artifact's summary, else the riding box at the end of contact."""
     if "frame_P_origin_world_m" in post.summary:
@@ -177,21 +218,34 @@ def frame_P_origin(s: Scenario, post: PostcontactTrajectory) -> Array:
     return frame_P_origin_world_m(s)
 
 
-def velocity_match(tau_s: Array, duration_s: float, dv: Array) -> Array:
-    """Offset e(tau) = dv tau (1 - tau / duration)^3 (n, k) for tau in [0, duration], 0 after: added to a
+def velocity_match(tau_s: Array, duration_s: float, dv: Array) -> tuple[Array, Array]:
+    """Offset e(tau) = dv tau (1 - tau / D)^3 (n, k) for tau in [0, D], 0 after, and its rate: added to a
     reference it changes the reference's rate by dv at tau = 0 and leaves pose, rate and acceleration
-    untouched from tau = duration on (the palm starts at the plan's final velocity, then rides the box)."""
+    untouched from tau = D on (the palm starts at the plan's final velocity, then rides the box)."""
     x = np.clip(tau_s / duration_s, 0.0, 1.0)
-    return np.outer(tau_s * (1.0 - x) ** 3, dv)
+    inside = (tau_s >= 0.0) & (tau_s < duration_s)
+    rate = np.where(inside, (1.0 - x) ** 3 - 3.0 * x * (1.0 - x) ** 2, 0.0)
+    return np.outer(tau_s * (1.0 - x) ** 3, dv), np.outer(rate, dv)
+
+
+def postcontact_rows(grasp: Grasp, traj: ObjectTrajectory, p_W_P_m: Array, t_s: Array
+                     ) -> tuple[BoxState, Array, Array, Array, Array]:
+    """The post-contact part of a track at t_s: the desired box (W), F_rd (n, 6), the wrench pair
+    (W_master, W_slave) (n, 6) each, and their net force on the box in O (n, 3)."""
+    box = box_trajectory_in_world(traj, p_W_P_m, t_s)
+    W_a, W_b = desired_wrench_pair(traj, grasp, t_s)
+    R_ab_c, p_ab_c = grasp.relative_contact()
+    return box, _relative_force(W_a, W_b, R_ab_c, p_ab_c), W_a, W_b, net_force_object(grasp, W_a, W_b)
 
 
 def build_references(s: Scenario, grasp: Grasp, post: PostcontactTrajectory,
-                     master_twist_start: Array | None = None) -> ReferenceTrack:
+                     master_twist_start: Array | None = None, box_at_T: BoxState | None = None) -> ReferenceTrack:
     """All references on the control grid from the end of pre-contact to the end of post-contact.
 
     master_twist_start: the master palm's twist [v; omega] (world) at the end of the plan (default: at rest,
     as plans end); the approach reference starts with it and matches the box's motion over
-    controller.velocity_match_s, instead of asking for a jump to the box's velocity."""
+    controller.velocity_match_s, instead of asking for a jump to the box's velocity. box_at_T: the box (W)
+    at the end of pre-contact (default: the scenario's prediction); its twist sets that velocity match."""
     ph, c = s.phases, s.controller
     dt = c.period_s
     n = int(round((ph.postcontact_end_s - ph.precontact_end_s) / dt)) + 1
@@ -208,73 +262,44 @@ def build_references(s: Scenario, grasp: Grasp, post: PostcontactTrajectory,
     contact = t < ph.contact_end_s - 1e-9
     tc, tp = t[contact], t[~contact]
     phase = _phases(t, t_touch, ph.contact_end_s)
-
     a, b = grasp.master, grasp.slave
-    R_ab_c, p_ab_c = grasp.relative_contact()
+    T0 = ph.precontact_end_s
 
-    # Box: riding the platform during contact, then the optimised trajectory.
+    # Box: the prediction during contact, then the optimised trajectory.
     p_box, R_box, tw_box = np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 6))
-    pr, Rr = object_pose_riding(s, tc)
-    vr, wr = object_twist_riding(s, tc)
-    p_box[contact], R_box[contact], tw_box[contact] = pr, Rr, np.column_stack([vr, wr])
-    p_box[~contact], R_box[~contact], tw_box[~contact] = box_trajectory_in_world(traj, frame_P_origin(s, post), tp)
+    ride = riding_box_states(s, tc)
+    p_box[contact], R_box[contact], tw_box[contact] = ride.p_world_m, ride.R_world, np.column_stack(
+        [ride.v_world_m_s, ride.w_world_rad_s])
+    box_p, F_rd_p, W_a, W_b, net_p = postcontact_rows(grasp, traj, frame_P_origin(s, post), tp)
+    p_box[~contact], R_box[~contact] = box_p.p_world_m, box_p.R_world
+    tw_box[~contact] = np.column_stack([box_p.v_world_m_s, box_p.w_world_rad_s])
 
     # Palms in the box frame: blended during the approach, at the contact placements afterwards.
-    def palm_in_box(arm: str, times: Array) -> tuple[Array, Array]:
-        blend = quintic_blend((times - ph.precontact_end_s) / c.approach_duration_s)
-        return _palm_in_box_during_approach(grasp, arm, blend)
+    s_blend = (t - T0) / c.approach_duration_s
+    s_rate = np.where((s_blend > 0.0) & (s_blend < 1.0), 1.0 / c.approach_duration_s, 0.0)
+    pa, pb = palm_in_box(grasp, a, s_blend, s_rate), palm_in_box(grasp, b, s_blend, s_rate)
+    R_aO = np.swapaxes(pa.R, 1, 2)
+    R_ab = R_aO @ pb.R
+    p_ab = np.einsum("nij,nj->ni", R_aO, pb.p_m - pa.p_m)
+    w_a = np.einsum("nij,nj->ni", R_aO, pa.w_rad_s)  # palm a's angular velocity relative to the box, in a
+    xdot_rd = np.column_stack([np.einsum("nij,nj->ni", R_aO, pb.v_m_s - pa.v_m_s) - np.cross(w_a, p_ab),
+                               np.einsum("nij,nj->ni", R_aO, pb.w_rad_s - pa.w_rad_s)])
 
-    T0 = ph.precontact_end_s
-    v_box0, w_box0 = (x[0] for x in object_twist_riding(s, T0))
+    # Velocity match: from the plan's final master velocity to riding the box.
+    box0 = box_at_T if box_at_T is not None else riding_box_states(s, np.array([T0])).at(0)
     tw0 = np.zeros(6) if master_twist_start is None else np.asarray(master_twist_start, dtype=float)
-    T_Oa0 = grasp.T_O_pre[a]
-    v_ride0 = v_box0 + np.cross(w_box0, object_pose_riding(s, T0)[1][0] @ T_Oa0.translation)
-    dv, dw = tw0[:3] - v_ride0, tw0[3:] - w_box0
-
-    def master_pose(times: Array) -> tuple[Array, Array]:
-        pb, Rb = object_pose_riding(s, times)
-        p_Oa, R_Oa = palm_in_box(a, times)
-        tau = times - T0
-        e_p, e_w = velocity_match(tau, c.velocity_match_s, dv), velocity_match(tau, c.velocity_match_s, dw)
-        return pb + np.einsum("nij,nj->ni", Rb, p_Oa) + e_p, rotation_exp(e_w) @ Rb @ R_Oa
-
-    def relative_pose(times: Array) -> tuple[Array, Array]:
-        p_Oa, R_Oa = palm_in_box(a, times)
-        p_Ob, R_Ob = palm_in_box(b, times)
-        R_aO = np.swapaxes(R_Oa, 1, 2)
-        return R_aO @ R_Ob, np.einsum("nij,nj->ni", R_aO, p_Ob - p_Oa)
-
-    p_ma, R_ma, tw_ma = np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 6))
-    R_ab, p_ab, xdot_rd = np.empty((n, 3, 3)), np.empty((n, 3)), np.zeros((n, 6))
-    h = FINITE_DIFFERENCE_S
-    # Contact phase: poses from the blend, rates by central differences of those smooth functions.
-    p_ma[contact], R_ma[contact] = master_pose(tc)
-    (pp, Rp), (pm, Rm) = master_pose(tc + h), master_pose(tc - h)
-    v_W = (pp - pm) / (2 * h)
-    w_W = rotation_log(Rp @ np.swapaxes(Rm, 1, 2)) / (2 * h)
-    R_aW = np.swapaxes(R_ma[contact], 1, 2)
-    tw_ma[contact] = np.column_stack([np.einsum("nij,nj->ni", R_aW, v_W), np.einsum("nij,nj->ni", R_aW, w_W)])
-    R_ab[contact], p_ab[contact] = relative_pose(tc)
-    (Rrp, prp), (Rrm, prm) = relative_pose(tc + h), relative_pose(tc - h)
-    xdot_rd[contact] = np.column_stack([(prp - prm) / (2 * h), rotation_log(Rrp @ np.swapaxes(Rrm, 1, 2)) / (2 * h)])
-    # Post-contact: the master rides on the box's desired trajectory; the relative pose is held.
-    T_Oa = grasp.T_O_contact[a]
-    Rp_box, pp_box = R_box[~contact], p_box[~contact]
-    p_ma[~contact] = pp_box + Rp_box @ T_Oa.translation
-    R_ma[~contact] = Rp_box @ T_Oa.rotation
-    v_palm = tw_box[~contact, :3] + np.cross(tw_box[~contact, 3:], Rp_box @ T_Oa.translation)
-    R_aW = np.swapaxes(R_ma[~contact], 1, 2)
-    tw_ma[~contact] = np.column_stack([np.einsum("nij,nj->ni", R_aW, v_palm),
-                                       np.einsum("nij,nj->ni", R_aW, tw_box[~contact, 3:])])
-    R_ab[~contact], p_ab[~contact] = R_ab_c, p_ab_c
+    v_ride0 = box0.v_world_m_s + np.cross(box0.w_world_rad_s, box0.R_world @ grasp.T_O_pre[a].translation)
+    tau = t - T0
+    e_p, e_p_rate = velocity_match(tau, c.velocity_match_s, tw0[:3] - v_ride0)
+    e_w, e_w_rate = velocity_match(tau, c.velocity_match_s, tw0[3:] - box0.w_world_rad_s)
 
     # Desired relative force: ramp to the first optimised wrench pair's, then follow the optimised pairs.
+    R_ab_c, p_ab_c = grasp.relative_contact()
     W_a0, W_b0 = first_wrench_pair(post, grasp)
     F_r0 = relative_operational_force(W_a0, W_b0, R_ab_c, p_ab_c)
     F_rd = np.empty((n, 6))
     F_rd[contact] = quintic_ramp(tc, t_ramp[0], t_ramp[1], np.zeros(6), F_r0)
-    W_a, W_b = desired_wrench_pair(traj, grasp, tp)
-    F_rd[~contact] = _relative_force(W_a, W_b, R_ab_c, p_ab_c)
+    F_rd[~contact] = F_rd_p
     W_ad, W_bd = np.empty((n, 6)), np.empty((n, 6))
     mask = np.asarray(c.impedance.force_controlled, dtype=float)
     # Load transfer: over the last load_transfer_s of contact the feedforward blends from the squeeze alone
@@ -287,10 +312,11 @@ def build_references(s: Scenario, grasp: Grasp, post: PostcontactTrajectory,
         W_bd[i] += load[i] * (W_b0 - W_b0i)
     W_ad[~contact], W_bd[~contact] = W_a, W_b
     transfer = contact & (t >= ph.contact_end_s - c.load_transfer_s - 1e-9)
-    R_Wb = R_ma @ R_ab
-    net_d = np.einsum("nij,nj->ni", R_ma, W_ad[:, :3]) + np.einsum("nij,nj->ni", R_Wb, W_bd[:, :3])
-    return ReferenceTrack(t, phase, p_ma, R_ma, tw_ma, R_ab, p_ab, xdot_rd, F_rd, W_ad, W_bd, p_box, R_box, tw_box,
-                          t_ramp, transfer, net_d)
+    net = np.empty((n, 3))
+    net[contact] = net_force_object(grasp, W_ad[contact], W_bd[contact])
+    net[~contact] = net_p
+    return ReferenceTrack(t, phase, pa.p_m, pa.R, pa.v_m_s, pa.w_rad_s, e_p, e_w, e_p_rate, e_w_rate, R_ab, p_ab,
+                          xdot_rd, F_rd, W_ad, W_bd, net, p_box, R_box, tw_box, t_ramp, transfer)
 
 
 def _phases(t: Array, t_touch: float, t_post: float) -> Array:

@@ -1,14 +1,16 @@
 """The closed-loop capture in MuJoCo: track the pre-contact plan, approach and squeeze the moving box, carry
 it along the post-contact trajectory; log everything the simulation-log artifact holds.
 
-Joints are driven the way a UR5 is: each joint servo (robot/mjcf.py) tracks a position set-point that moves
-at the commanded joint velocity over the control period (the servo's activation, integrated by MuJoCo),
-torque-limited. The set-point leads the commanded angle by (kv / kp) qdot_c + tau_ff / kp, which feeds
-the commanded velocity and the torques of the desired palm wrenches (eq 12-13) forward:
-torque = kp (q_c - q) + kv (qdot_c - qdot) + tau_ff. Within the period the command is ramped from the
-previous one (`servo_commands`, default) or held (`servo_commands_held`; `controller.servo_command`). The
-arms' weight is compensated through the actuators (robot/scene.py); the platform follows env(t), reset at
-every control instant.
+The physics runs the simulated truth (scenario/world.py: the scenario itself unless it has a `world`); the
+controller knows only the scenario, its sensors and what it estimates. Each control period the loop
+1. reads the sensors (wrist force/torque with their noise, joint encoders; the object's pose sensor takes
+   its measurements at its own instants during the physics steps, estimation/tracking.py);
+2. decides: before the end of pre-contact it follows the plan, re-targeted onto the estimated object
+   (closedloop/retarget.py); afterwards the coordinated controller (controller.py) rides on the box motion
+   (box_motion.py): the estimate (or the scenario's prediction without an object sensor) during contact,
+   the desired trajectory after it (re-anchored on the estimated box, closedloop/postcontact_replan.py);
+3. runs the physics over the period: servo inputs ramped from the previous command (servo.py), the platform
+   placed on env(t) at every physics step (robot/scene.py, KinematicPlatform), obstacles at env(t).
 """
 
 from __future__ import annotations
@@ -24,18 +26,29 @@ import pinocchio as pin
 
 from capturecli.artifacts.postcontact_trajectory import PostcontactTrajectory
 from capturecli.artifacts.precontact_plan import PrecontactPlan
-from capturecli.artifacts.simulation_log import SimulationRecord
+from capturecli.artifacts.simulation_log import EstimateRecord, SimulationRecord
+from capturecli.closedloop.postcontact_replan import PostcontactReplanner
+from capturecli.closedloop.precontact_motion import PrecontactMotion
+from capturecli.closedloop.retarget import Retargeter, constant_velocity_prediction
+from capturecli.contact.box_motion import BoxState, SensedBoxMotion, estimated_box_state, riding_box_states
+from capturecli.contact.collisions import robot_collisions, unwanted_contact_table
 from capturecli.contact.controller import CoordinatedController
 from capturecli.contact.monitor import UNSTABLE_SPEED, Event, MonitorInput, detect_events
 from capturecli.contact.references import Grasp, Phase, ReferenceTrack, build_references, grasp_from_posture
 from capturecli.contact.sensing import ContactWrenches, PlatformLoad, palm_payload, palm_wrench_from_sensor
+from capturecli.contact.servo import servo_commands, servo_commands_held, servo_gains
 from capturecli.errors import BadInput
+from capturecli.estimation.kalman import ObjectEstimate
+from capturecli.estimation.sensors import WristFtNoise
+from capturecli.estimation.tracking import ObjectTracking
 from capturecli.robot.model import DualArm, load_dual_arm, palm_jacobian
-from capturecli.robot.scene import MjScene, build_scene, set_env, set_robot
+from capturecli.robot.scene import KinematicPlatform, MjScene, build_scene, set_env, set_robot
 from capturecli.scenario import Scenario
+from capturecli.scenario.world import TrueWorld, sample_world, true_world, world_rng
 from capturecli.spatial import Array, quat_wxyz_from_rotation, rotation_from_quat_wxyz
 
 ARMS = ("left", "right")
+SENSING_SEED_STREAM = 0x53_45_4E_53_45  # "SENSE": the sensors' noise, apart from the world's draws
 
 
 @dataclass
@@ -54,14 +67,15 @@ class SimulationLog(SimulationRecord):
     lift_offset_m: Array = field(default_factory=lambda: np.zeros(0))  # load-transfer offset (load_transfer.py)
     grasp: Grasp | None = None
     refs: ReferenceTrack | None = None
+    world: TrueWorld | None = None
     timing: dict[str, float] = field(default_factory=dict)
 
 
-def plan_palm_twist(arm_model: DualArm, plan: PrecontactPlan, arm: str) -> Array:
-    """A palm's twist [v; omega] (world axes, at the palm origin) at the plan's last instant."""
+def plan_palm_twist(arm_model: DualArm, q_rad: Array, qd_rad_s: Array, arm: str) -> Array:
+    """A palm's twist [v; omega] (world axes, at the palm origin) at joint angles q and speeds qd (12,)."""
     data = arm_model.new_data()
-    J = palm_jacobian(arm_model, data, plan.q_precontact_rad, arm, "local_world_aligned")
-    return J @ plan.qd_rad_s[-1][arm_model.q_slice[arm]]
+    J = palm_jacobian(arm_model, data, q_rad, arm, "local_world_aligned")
+    return J @ qd_rad_s[arm_model.q_slice[arm]]
 
 
 def check_plan_fits(s: Scenario, plan: PrecontactPlan) -> None:
@@ -76,60 +90,50 @@ def check_plan_fits(s: Scenario, plan: PrecontactPlan) -> None:
                        "(robot.left/right.q_init_rad); re-run `capture plan-precontact` for this scenario.")
 
 
-def servo_gains(scene: MjScene) -> tuple[Array, Array]:
-    """(kp (N m/rad), kv (N m s/rad)) of the 12 joint servos, left then right."""
-    m, act = scene.model, scene.robot_actuators
-    return m.actuator_gainprm[act, 0].copy(), -m.actuator_biasprm[act, 2]
+def plan_rows(plan: PrecontactPlan, t_s: Array) -> Array:
+    """Indices of the plan's samples at times t_s (the plan is sampled on the control grid)."""
+    rows = np.clip(np.searchsorted(plan.t_s, t_s - 1e-9), 0, plan.t_s.size - 1)
+    if np.abs(plan.t_s[rows] - t_s).max() > 1e-6:
+        raise BadInput("the pre-contact plan is not sampled at this scenario's control period "
+                       "(controller.period_s); re-run `capture plan-precontact` for it.")
+    return rows
 
 
-def servo_commands(q_c: Array, v_prev: Array, v: Array, tau_prev: Array, tau: Array, kp: Array, kv: Array,
-                   period_s: float, n_sub: int) -> tuple[Array, Array, Array]:
-    """The servo inputs over one control period, a first-order hold: (activation at its start, ctrl at the
-    first physics step, ctrl increment per step).
-
-    The velocity reference ramps from the previous command v_prev to v over the period, and the torque
-    feedforward from tau_prev to tau, so the servo torque kp (act - q) - kv qdot never jumps (a staircase
-    velocity command would kick the palms by kv dv at every control instant: ~10 N on the box while it is
-    braked). The activation (set-point + (kv qdot_ref + tau_ff) / kp) still ends the period exactly at
-    q_c + period v + (kv v + tau) / kp, the commanded angle the controller integrated."""
-    dv = v - v_prev
-    lead_rate = (kv * dv + (tau - tau_prev)) / (kp * period_s)
-    act0 = q_c + (kv * v_prev + tau_prev) / kp
-    return act0, v_prev + dv * (0.5 / n_sub) + 0.5 * dv + lead_rate, dv / n_sub
+def run_world(s: Scenario, seed: int, trial: int) -> TrueWorld:
+    """The truth of trial `trial` of a study seeded `seed` (the scenario itself when it has no `world`)."""
+    return true_world(s, sample_world(s, world_rng(seed, trial)))
 
 
-def servo_commands_held(q_c: Array, v: Array, tau: Array, kp: Array, kv: Array) -> tuple[Array, Array, Array]:
-    """The servo inputs over one control period with the command held (a staircase, `controller.servo_command:
-    hold`): (activation at its start, ctrl, zero increment). The activation moves at v and ends the period at
-    the same q_c + period v + (kv v + tau) / kp as `servo_commands`; the torque jumps by kv dv + dtau at
-    each control instant instead of ramping."""
-    return q_c + (kv * v + tau) / kp, v.copy(), np.zeros_like(v)
+def sensing_rng(seed: int, trial: int) -> np.random.Generator:
+    """The sensors' noise Generator of a trial (apart from the world's draws)."""
+    return np.random.default_rng([SENSING_SEED_STREAM, seed, trial])
 
 
-def unwanted_contact_table(scene: MjScene) -> Array:
-    """(ngeom, ngeom) bool: contacts that are a collision (any robot geom, except a palm plate on the box)."""
-    m = scene.model
-    robot = np.zeros(m.ngeom, dtype=bool)
-    robot[list(scene.robot_geoms)] = True
-    table = robot[:, None] | robot[None, :]
-    obj = int(m.body_geomadr[scene.object_body])
-    for plate in scene.palm_geoms.values():
-        table[plate, obj] = table[obj, plate] = False
-    return table
+class _Retargeting(NamedTuple):
+    retargeter: Retargeter | None
+    motion: PrecontactMotion
 
 
-def robot_collisions(scene: MjScene, data: mujoco.MjData, unwanted: Array) -> list[str]:
-    """The robot's unwanted contacts now (see unwanted_contact_table), as "geom / geom" names."""
-    g = data.contact.geom[: data.ncon]
-    bad = np.flatnonzero(unwanted[g[:, 0], g[:, 1]]) if g.size else ()
-    return [f"{scene.model.geom(int(g[i, 0])).name} / {scene.model.geom(int(g[i, 1])).name}" for i in bad]
+def _retargeting(s: Scenario, arm_model: DualArm, plan: PrecontactPlan) -> _Retargeting:
+    """The pre-contact motion, and its re-targeter when the object is sensed and re-targeting is on."""
+    motion = PrecontactMotion(plan)
+    if not (s.senses_object and s.estimation.retarget.enabled):
+        return _Retargeting(None, motion)
+    from capturecli.precontact.collision import SceneChecker
+
+    grasp = grasp_from_posture(s, arm_model, plan.q_precontact_rad, check=False)
+    return _Retargeting(Retargeter(s, arm_model, motion, SceneChecker(s), grasp.T_O_pre), motion)
 
 
-def _platform_states(s: Scenario, t: Array) -> tuple[Array, Array, Array, Array]:
-    """Platform pose (p, quat wxyz) and velocity (linear in W, angular in its body frame) at times t."""
-    p, R = s.platform.motion.pose_at(t)
-    v, w = s.platform.motion.twist_at(t)
-    return p, quat_wxyz_from_rotation(R), v, np.einsum("nji,nj->ni", R, w)
+def _box_now(sensed: SensedBoxMotion | None, est: ObjectEstimate | None, refs: ReferenceTrack, kr: int) -> BoxState:
+    """The box the master rides on at reference row kr: with an object sensor the sensed box during contact
+    (it is written into the track so the log shows it), else the track's own."""
+    if sensed is not None and est is not None and refs.phase[kr] != Phase.POSTCONTACT:
+        b = sensed.state(float(refs.t_s[kr]), est)
+        refs.p_world_box_m[kr], refs.R_world_box[kr] = b.p_world_m, b.R_world
+        refs.twist_world_box[kr, :3], refs.twist_world_box[kr, 3:] = b.v_world_m_s, b.w_world_rad_s
+        return b
+    return refs.box(kr)
 
 
 def simulate_capture(
@@ -137,73 +141,99 @@ def simulate_capture(
     plan: PrecontactPlan,
     post: PostcontactTrajectory,
     *,
+    trial: int = 0,
+    study_seed: int | None = None,
     start_s: float = 0.0,
     end_s: float | None = None,
     progress: Callable[[float], None] | None = None,
     edit_spec: Callable[[mujoco.MjSpec], None] | None = None,
 ) -> SimulationLog:
-    """Run the capture from start_s (0, or a later plan instant: the robot starts on the plan there, the box
-    riding the platform) to end_s (default: the end of post-contact). Raises BadInput if the inputs do not
-    fit the scenario. The run stops early only if the simulation becomes unstable. edit_spec: changes the
-    MuJoCo scene before it is compiled (physics studies, e.g. bench/study_naive_peak.py; see build_scene)."""
+    """Run the capture from start_s (0, or a later plan instant before the end of pre-contact: the robot
+    starts on the plan there, the box riding the platform) to end_s (default: the end of post-contact).
+
+    The truth is drawn for trial `trial` of a study seeded study_seed (default: the scenario's seed), as are
+    the sensors' noise. Raises BadInput if the inputs do not fit the scenario. The run stops early only if
+    the simulation becomes unstable. edit_spec: changes the MuJoCo scene before it is compiled (physics
+    studies, e.g. bench/study_naive_peak.py; see build_scene)."""
     wall0 = time.perf_counter()
     if start_s == 0.0:
         check_plan_fits(s, plan)
     ph, period, h = s.phases, s.controller.period_s, s.simulation.timestep_s
+    if not 0.0 <= start_s < ph.precontact_end_s:
+        raise BadInput(f"a simulation starts before the end of pre-contact ({ph.precontact_end_s:g} s), not at "
+                       f"{start_s:g} s")
     n_sub = int(round(period / h))
     t_end = ph.postcontact_end_s if end_s is None else min(end_s, ph.postcontact_end_s)
     k0 = int(round(start_s / period))
     n = int(round(t_end / period)) - k0 + 1
     t_grid = (k0 + np.arange(n)) * period
-    arm_model = load_dual_arm(s.robot)
-    scene = build_scene(s, edit_spec=edit_spec)
-    m, d = scene.model, scene.new_data()
-    grasp = grasp_from_posture(s, arm_model, plan.q_precontact_rad)
-    refs = build_references(s, grasp, post, plan_palm_twist(arm_model, plan, grasp.master))
     k_ref = k0 + np.arange(n) - int(round(ph.precontact_end_s / period))  # row in refs (< 0: pre-contact)
-    q_plan = np.column_stack([np.interp(t_grid, plan.t_s, plan.q_rad[:, j]) for j in range(12)])
-    qd_plan = np.column_stack([np.interp(t_grid, plan.t_s, plan.qd_rad_s[:, j]) for j in range(12)])
-    plat = _platform_states(s, t_grid)
+    seed = s.seed if study_seed is None else study_seed
+    world = run_world(s, seed, trial)
+    truth = world.scenario
+    arm_model = load_dual_arm(s.robot)
+    scene = build_scene(truth, edit_spec=edit_spec, object_com_m=world.com_offset_m)
+    m, d = scene.model, scene.new_data()
+    rows = plan_rows(plan, t_grid[k_ref <= 0])  # pre-contact instants and T
+    retargeting = _retargeting(s, arm_model, plan)
+    motion = retargeting.motion
+    rng = sensing_rng(seed, trial)
+    tracking = None
+    if s.senses_object:
+        b0 = riding_box_states(s, np.zeros(1)).at(0)
+        tracking = ObjectTracking(s, h, rng, b0.v_world_m_s, b0.w_world_rad_s)
+    ft_cfg = s.sensing.wrist_ft if s.sensing is not None else None
+    bias_f, bias_t = world.sample.vector("wrist_ft.force_bias_n", 3), world.sample.vector("wrist_ft.torque_bias_nm", 3)
+    ft_noise = {a: WristFtNoise(ft_cfg, bias_f, bias_t, rng) for a in ARMS}
+    platform = KinematicPlatform(scene, truth, float(t_grid[0]), h, (n - 1) * n_sub + 1)
     obstacles = {o.name: (o.motion.pose_at(t_grid)[0], quat_wxyz_from_rotation(o.motion.pose_at(t_grid)[1]))
                  for o in s.obstacles}
+    step0 = int(round(t_grid[0] / h))  # physics steps from t = 0 (the pose sensor's clock)
 
-    set_env(scene, d, s, float(t_grid[0]))
-    set_robot(scene, d, q_plan[0], qd_plan[0])
+    cmd0 = motion.at(rows[:1])
+    set_env(scene, d, truth, float(t_grid[0]))
+    set_robot(scene, d, cmd0.q_rad[0], cmd0.qd_rad_s[0])
     d.time = float(t_grid[0])
     kp, kv = servo_gains(scene)
     act, act_adr = scene.robot_actuators, m.actuator_actadr[scene.robot_actuators]
     qadr = scene.robot_qpos
-    d.act[act_adr] = q_plan[0]
+    d.act[act_adr] = cmd0.q_rad[0]
     mujoco.mj_forward(m, d)
     payload = {a: palm_payload(scene, a) for a in ARMS}
     gravity_w = m.opt.gravity.copy()
     ft_site = {a: m.site(f"{a}_ft").id for a in ARMS}
     f_adr, t_adr = scene.ft_force_adr, scene.ft_torque_adr
-    pq, pdof = scene.platform_qpos, scene.platform_dof
+    oq = scene.object_qpos
     unwanted = unwanted_contact_table(scene)
     contact_wrenches = ContactWrenches(scene)
     platform_load_of = PlatformLoad(scene)
     hold = s.controller.servo_command == "hold"
     controller: CoordinatedController | None = None
+    refs: ReferenceTrack | None = None
+    grasp: Grasp | None = None
+    replanner: PostcontactReplanner | None = None
+    sensed: SensedBoxMotion | None = None
 
     # Per-instant records (the rest of the log is derived after the loop, vectorised).
     qpos, qvel = np.full((n, m.nq), np.nan), np.full((n, m.nv), np.nan)
     q_cmd, qd_cmd, setpoint = np.full((n, 12), np.nan), np.full((n, 12), np.nan), np.full((n, 12), np.nan)
     ctrl0, dctrl = np.full((n, 12), np.nan), np.full((n, 12), np.nan)
-    v_prev, tau_prev = qd_plan[0], np.zeros(12)
+    v_prev, tau_prev = cmd0.qd_rad_s[0], np.zeros(12)
     W_meas = {a: np.full((n, 6), np.nan) for a in ARMS}
     W_true = {a: np.full((n, 6), np.nan) for a in ARMS}
     ctrl_rows = {name: np.full((n, 6), np.nan) for name in ("F_r", "F_rd", "dx_r", "master_error", "relative_error")}
     peak = {a: np.full(n, np.nan) for a in ARMS}
     peak_normal = {a: np.full(n, np.nan) for a in ARMS}
     platform_load, lift_offset = np.full(n, np.nan), np.full(n, np.nan)
+    estimates = EstimateRecord.empty(n) if tracking is not None else None
     touch_adr = {a: int(m.sensor_adr[m.sensor(f"{a}_palm_touch").id]) for a in ARMS}
     collisions: list[tuple[float, str]] = []
+    closed_loop_events: list[Event] = []
     unstable: Event | None = None
     sensor_buf = np.empty((n_sub, m.nsensordata))
-    zeros12 = np.zeros(12)
     wall_ctrl = wall_phys = 0.0
     steps = 0
+    i_step = 0  # physics steps since t_grid[0]
     wall1 = time.perf_counter()
 
     # MjData arrays are fixed buffers: hold the views once (each attribute access builds a new one).
@@ -212,31 +242,60 @@ def simulate_capture(
     ctrl_view = d_ctrl[act[0]:act[0] + 12] if np.array_equal(act, act[0] + np.arange(12)) else None
     if ctrl_view is None:  # pragma: no cover - the robot description writes its 12 servos in order
         raise RuntimeError("the robot's servos must be 12 consecutive actuators")
+    box_p, box_q = d_qpos[oq:oq + 3], d_qpos[oq + 3:oq + 7]
     for k in range(n):
         t = float(t_grid[k])
         qpos[k], qvel[k] = d_qpos, d_qvel
         kr = int(k_ref[k])
-        c0 = time.perf_counter()
+        # 1. sense
         R_ft = {a: d_xmat[ft_site[a]].reshape(3, 3).copy() for a in ARMS}
         for a in ARMS:
-            W_meas[a][k] = palm_wrench_from_sensor(d_sensor[f_adr[a]:f_adr[a] + 3], d_sensor[t_adr[a]:t_adr[a] + 3],
-                                                   R_ft[a], payload[a], gravity_w)
-        if kr < 0:  # pre-contact: follow the plan
-            q_c = q_plan[k]
-            qd_c = (q_plan[k + 1] - q_plan[k]) / period if k + 1 < n else zeros12
-            tau_ff = zeros12
+            f, tq = ft_noise[a].apply(d_sensor[f_adr[a]:f_adr[a] + 3], d_sensor[t_adr[a]:t_adr[a] + 3])
+            W_meas[a][k] = palm_wrench_from_sensor(f, tq, R_ft[a], payload[a], gravity_w)
+        est = tracking.estimate(t) if tracking is not None else None
+        if estimates is not None and est is not None:
+            estimates.record(k, est)
+        # 2. decide
+        if kr < 0:  # pre-contact: follow the (re-targeted) plan
+            rt = retargeting.retargeter
+            if rt is not None and est is not None and rt.due(t):
+                e = rt.step(t, int(rows[k]), constant_velocity_prediction(est.t_s, est.p_world_m, est.R_world,
+                                                                         est.v_world_m_s, est.w_world_rad_s),
+                            est.position_std_ahead_m(ph.precontact_end_s - t))
+                if e is not None:
+                    closed_loop_events.append(Event(t, "retarget", "", _retarget_detail(e)))
+            now = motion.at(rows[k:k + 2])
+            q_c = now.q_rad[0]
+            qd_c = (now.q_rad[1] - q_c) / period if now.q_rad.shape[0] > 1 else np.zeros(12)
+            tau_ff = np.zeros(12)
         else:
-            if controller is None:
-                controller = CoordinatedController(s, arm_model, refs, q_plan[k])
-            out = controller.step(kr, qpos[k, qadr], W_meas[grasp.master][k], W_meas[grasp.slave][k])
+            c0 = time.perf_counter()
+            if controller is None:  # the end of pre-contact: the grasp from where the palms and the box are
+                q_T = motion.at(np.array([plan.t_s.size - 1]))
+                box_T = estimated_box_state(est) if est is not None else None
+                T_W_O = pin.SE3(box_T.R_world, box_T.p_world_m) if box_T is not None else None
+                grasp = grasp_from_posture(s, arm_model, q_T.q_rad[0], T_W_O, check=tracking is None)
+                refs = build_references(s, grasp, post, plan_palm_twist(arm_model, q_T.q_rad[0], q_T.qd_rad_s[0],
+                                                                        grasp.master), box_T)
+                controller = CoordinatedController(s, arm_model, refs, q_T.q_rad[0])
+                if tracking is not None:
+                    replanner = PostcontactReplanner(s, grasp, post, refs)
+                    sensed = SensedBoxMotion(refs.t_ramp_s[0])
+            assert refs is not None and controller is not None
+            if replanner is not None and est is not None:
+                ev = replanner.step(kr, t, est)
+                if ev is not None:
+                    closed_loop_events.append(Event(t, ev.kind, "", ev.detail))
+            box = _box_now(sensed, est, refs, kr)
+            out = controller.step(kr, qpos[k, qadr], W_meas[grasp.master][k], W_meas[grasp.slave][k], box)
             q_c, qd_c, tau_ff = out.q_cmd_rad, out.qd_cmd_rad_s, out.tau_ff_nm
-            wall_ctrl += time.perf_counter() - c0  # the controller's time: sensing and the control law
             for name, row in ctrl_rows.items():
                 row[k] = getattr(out, name)
             lift_offset[k] = out.lift_offset_m
+            wall_ctrl += time.perf_counter() - c0  # the controller's time: estimation and the control law
         q_cmd[k], qd_cmd[k] = q_c, qd_c
-        truth = contact_wrenches(d)
-        W_true["left"][k], W_true["right"][k] = truth["left"], truth["right"]
+        truth_w = contact_wrenches(d)
+        W_true["left"][k], W_true["right"][k] = truth_w["left"], truth_w["right"]
         if kr >= 0:
             platform_load[k] = platform_load_of(d)
         collisions.extend((t, pair) for pair in robot_collisions(scene, d, unwanted))
@@ -250,23 +309,12 @@ def simulate_capture(
         if k + 1 == n:
             break
 
-        # Physics over the period: the servo set-point moves at the commanded velocity (MuJoCo integrates it).
+        # 3. physics over the period: the servo set-point moves at the commanded velocity (MuJoCo integrates
+        # it), the platform is placed on env(t) before every step, the pose sensor looks at its instants.
         p0 = time.perf_counter()
-        d_qpos[pq:pq + 3], d_qpos[pq + 3:pq + 7] = plat[0][k], plat[1][k]
-        d_qvel[pdof:pdof + 3], d_qvel[pdof + 3:pdof + 6] = plat[2][k], plat[3][k]
         for name, (po, quat) in obstacles.items():
             d.mocap_pos[scene.obstacle_mocap[name]], d.mocap_quat[scene.obstacle_mocap[name]] = po[k], quat[k]
-        if kr < 0:  # no palm force to watch between instants before contact: step-wise commands, C stepping
-            setpoint[k], ctrl0[k], dctrl[k] = servo_commands_held(q_c, qd_c, tau_ff, kp, kv)
-            d_act[act_adr], d_ctrl[act] = setpoint[k], qd_c
-            step(m, d, n_sub)
-            wall_phys += time.perf_counter() - p0
-            for a in ARMS:
-                peak[a][k] = float(np.linalg.norm(W_meas[a][k][:3]))
-                peak_normal[a][k] = float(d_sensor[touch_adr[a]])
-            v_prev, tau_prev = qd_c, tau_ff
-            continue
-        if hold:
+        if kr < 0 or hold:
             setpoint[k], ctrl0[k], dctrl[k] = servo_commands_held(q_c, qd_c, tau_ff, kp, kv)
         else:
             setpoint[k], ctrl0[k], dctrl[k] = servo_commands(q_c, v_prev, qd_c, tau_prev, tau_ff, kp, kv, period,
@@ -275,8 +323,12 @@ def simulate_capture(
         d_act[act_adr] = setpoint[k]
         c_j, dc = ctrl0[k].copy(), dctrl[k]
         for j in range(n_sub):
+            platform.place(d, i_step)
             ctrl_view[:] = c_j
             step(m, d)
+            i_step += 1
+            if tracking is not None:
+                tracking.on_physics_step(step0 + i_step, step0 * h + i_step * h, box_p, box_q)
             sensor_buf[j] = d_sensor
             c_j += dc
         wall_phys += time.perf_counter() - p0
@@ -287,25 +339,39 @@ def simulate_capture(
     if progress is not None:
         progress(float(t_grid[steps - 1]))
     wall2 = time.perf_counter()
+    if refs is None or grasp is None:
+        raise BadInput(f"the run ended at t = {t_grid[steps - 1]:g} s, before the contact phase "
+                       f"({ph.precontact_end_s:g} s); simulate up to the end of pre-contact at least")
 
     sl = slice(0, steps)
     log = _assemble_log(s, scene, arm_model, grasp, refs, t_grid[sl], k_ref[sl], qpos[sl], qvel[sl], q_cmd[sl],
                         qd_cmd[sl], {a: v[sl] for a, v in W_meas.items()}, {a: v[sl] for a, v in W_true.items()},
                         {name: v[sl] for name, v in ctrl_rows.items()}, {a: v[sl] for a, v in peak.items()})
     log.events = detect_events(s, MonitorInput(
-        log.t_s, log.phase, log.q_rad, {a: W[:, 2] for a, W in log.wrench_measured.items()}, log.p_master_box_m,
+        log.t_s, log.phase, log.q_rad, {a: W[:, 2] for a, W in log.wrench_contact.items()}, log.p_master_box_m,
         np.where(log.phase == Phase.POSTCONTACT, log.box_position_desired_m[:, 2] - log.box_position_m[:, 2], 0.0),
         collisions), refs.t_ramp_s[1])
+    log.events = sorted(log.events + closed_loop_events, key=lambda e: e.t_s)
     if unstable is not None:
         log.events.append(unstable)
+    log.estimate = estimates.slice(sl) if estimates is not None else None
     log.servo_setpoint_rad, log.servo_ctrl0, log.servo_dctrl = setpoint[sl], ctrl0[sl], dctrl[sl]
     log.peak_normal_force_n = {a: v[sl] for a, v in peak_normal.items()}
     log.platform_load_n, log.lift_offset_m = platform_load[sl], lift_offset[sl]
+    log.world = world
     log.timing = {"setup_s": wall1 - wall0, "loop_s": wall2 - wall1, "controller_s": wall_ctrl,
-                  "controller_steps": float(np.count_nonzero(k_ref[sl] >= 0)),
-                  "physics_s": wall_phys, "assemble_s": time.perf_counter() - wall2,
-                  "sim_time_s": float(log.t_s[-1] - log.t_s[0]), "physics_steps": float((steps - 1) * n_sub)}
+                  "controller_steps": float(np.count_nonzero(k_ref[sl] >= 0)), "physics_s": wall_phys,
+                  "assemble_s": time.perf_counter() - wall2, "sim_time_s": float(log.t_s[-1] - log.t_s[0]),
+                  "physics_steps": float((steps - 1) * n_sub)}
     return log
+
+
+def _retarget_detail(e: object) -> str:
+    from capturecli.closedloop.retarget import RetargetEvent
+
+    assert isinstance(e, RetargetEvent)
+    what = "re-targeted" if e.accepted else f"re-target refused ({e.reason})"
+    return f"{what}: the palm targets moved {e.shift_m * 1e3:.1f} mm ({e.checks} checks, {e.wall_s * 1e3:.1f} ms)"
 
 
 class Replay(NamedTuple):
@@ -319,37 +385,43 @@ def replay_physics(s: Scenario, plan: PrecontactPlan, log: SimulationLog,
                    edit_spec: Callable[[mujoco.MjSpec], None] | None = None) -> Replay:
     """Step the same model (built with the run's edit_spec) from the same start with the logged servo
     set-points and velocities, the platform as in the run, and nothing else (no sensing, control or
-    logging): the baseline cost of the physics. With the same inputs MuJoCo reproduces the run exactly."""
-    scene = build_scene(s, edit_spec=edit_spec)
+    logging; the same world): the baseline cost of the physics. With the same inputs MuJoCo reproduces the
+    run exactly (the object sensor only reads the state)."""
+    world = log.world if log.world is not None else run_world(s, s.seed, 0)
+    scene = build_scene(world.scenario, edit_spec=edit_spec, object_com_m=world.com_offset_m)
     m, d = scene.model, scene.new_data()
     period = s.controller.period_s
     n_sub = int(round(period / s.simulation.timestep_s))
     t = log.t_s
-    q0 = np.array([np.interp(t[0], plan.t_s, plan.q_rad[:, j]) for j in range(12)])
-    qd0 = np.array([np.interp(t[0], plan.t_s, plan.qd_rad_s[:, j]) for j in range(12)])
-    set_env(scene, d, s, float(t[0]))
+    first = plan_rows(plan, t[:1])[0]
+    q0, qd0 = plan.q_rad[first], plan.qd_rad_s[first]
+    set_env(scene, d, world.scenario, float(t[0]))
     set_robot(scene, d, q0, qd0)
     d.time = float(t[0])
     act, act_adr = scene.robot_actuators, m.actuator_actadr[scene.robot_actuators]
     d.act[act_adr] = q0
     mujoco.mj_forward(m, d)
-    plat = _platform_states(s, t)
-    pq, pdof = scene.platform_qpos, scene.platform_dof
+    platform = KinematicPlatform(scene, world.scenario, float(t[0]), s.simulation.timestep_s, (t.size - 1) * n_sub + 1)
+    obstacles = {o.name: (o.motion.pose_at(t)[0], quat_wxyz_from_rotation(o.motion.pose_at(t)[1]))
+                 for o in s.obstacles}
     qpos = np.empty((t.size, m.nq))
     wall = 0.0
+    i_step = 0
     for k in range(t.size):
         qpos[k] = d.qpos
         if k + 1 == t.size:
             break
-        d.qpos[pq:pq + 3], d.qpos[pq + 3:pq + 7] = plat[0][k], plat[1][k]
-        d.qvel[pdof:pdof + 3], d.qvel[pdof + 3:pdof + 6] = plat[2][k], plat[3][k]
+        for name, (po, quat) in obstacles.items():
+            d.mocap_pos[scene.obstacle_mocap[name]], d.mocap_quat[scene.obstacle_mocap[name]] = po[k], quat[k]
         d.act[act_adr] = log.servo_setpoint_rad[k]
         c_j = log.servo_ctrl0[k].copy()
         for _ in range(n_sub):
+            platform.place(d, i_step)
             d.ctrl[act] = c_j
             w0 = time.perf_counter()
             mujoco.mj_step(m, d)
             wall += time.perf_counter() - w0
+            i_step += 1
             c_j += log.servo_dctrl[k]
     return Replay(qpos, wall)
 

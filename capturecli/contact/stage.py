@@ -13,7 +13,7 @@ from capturecli.artifacts import SIMULATION_LOG, ArtifactWriter
 from capturecli.artifacts.postcontact_trajectory import PostcontactTrajectory, read_postcontact_trajectory
 from capturecli.artifacts.precontact_plan import PrecontactPlan, read_precontact_plan
 from capturecli.artifacts.simulation_log import write_simulation_channels
-from capturecli.contact.metrics import CaptureMetrics, capture_metrics
+from capturecli.contact.metrics import CaptureMetrics, capture_metrics, goal_in_world
 from capturecli.contact.references import frame_P_origin
 from capturecli.contact.simulate import SimulationLog, simulate_capture
 from capturecli.fileio import check_output_path
@@ -27,11 +27,6 @@ class ContactResult(NamedTuple):
     metrics: CaptureMetrics
     log: SimulationLog
     summary: dict[str, Any]
-
-
-def goal_in_world(s: Scenario, post: PostcontactTrajectory) -> np.ndarray:
-    """Where the box should end, in W: frame P's origin plus the scenario's post-contact goal."""
-    return frame_P_origin(s, post) + np.asarray(s.postcontact.goal.position_m)
 
 
 def _summary(s: Scenario, log: SimulationLog, metrics: CaptureMetrics, post: PostcontactTrajectory,
@@ -48,8 +43,13 @@ def _summary(s: Scenario, log: SimulationLog, metrics: CaptureMetrics, post: Pos
         "grasp": {arm: {"roll_rad": g.roll_rad[arm], "palm_in_object_m": g.T_O_contact[arm].translation,
                         "palm_in_object_quat_wxyz": quat_wxyz_from_rotation(g.T_O_contact[arm].rotation)}
                   for arm in ("left", "right")},
-        "frame_P_origin_world_m": frame_P_origin(s, post),
-        "goal_world_m": goal_in_world(s, post),
+        "frame_P_origin_world_m": goal_in_world(s, log) - np.asarray(s.postcontact.goal.position_m),
+        "frame_P_origin_planned_world_m": frame_P_origin(s, post),
+        "goal_world_m": goal_in_world(s, log),
+        "closed_loop": s.senses_object,
+        "world": dict(log.world.sample.values) if log.world is not None and s.world is not None else None,
+        "retargets": sum(1 for e in log.events if e.kind == "retarget" and e.detail.startswith("re-targeted")),
+        "retargets_refused": sum(1 for e in log.events if e.kind == "retarget" and "refused" in e.detail),
         "force_ramp_s": list(log.refs.t_ramp_s) if log.refs is not None else None,
         "events": [{"t_s": e.t_s, "kind": e.kind, "arm": e.arm, "detail": e.detail} for e in log.events],
         "timing": timing,
@@ -66,7 +66,7 @@ def run_simulate_contact(s: Scenario, pre_path: str | Path, post_path: str | Pat
     plan = read_precontact_plan(pre_path, s)
     post = read_postcontact_trajectory(post_path, s)
     log = simulate_capture(s, plan, post, progress=progress)
-    metrics = capture_metrics(s, log, goal_in_world(s, post))
+    metrics = capture_metrics(s, log)
     summary = _summary(s, log, metrics, post, plan)
     params = {"pre": str(pre_path), "post": str(post_path), "postcontact_method": summary["postcontact_method"],
               "period_s": s.controller.period_s, "timestep_s": s.simulation.timestep_s}

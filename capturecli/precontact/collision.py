@@ -100,6 +100,13 @@ class SceneChecker:
         if sorted(self._mocap) != list(range(self.model.nmocap)):
             raise RuntimeError("the scene's mocap bodies are not exactly the obstacles")  # pragma: no cover
 
+    def predict_bodies(self, object_poses: Callable[[Array], Poses], platform_poses: Callable[[Array], Poses]
+                       ) -> None:
+        """Check against another prediction of the object and the platform from now on (a closed-loop run's
+        estimate, closedloop/retarget.py) instead of the scenario's env(t)."""
+        self._object = _EnvBody(object_poses, None)
+        self._platform = _EnvBody(platform_poses, None)
+
     # ------------------------------------------------------------------ scene at many instants
     def _stack(self, q: Array, t: Array) -> tuple[Array, Array, Array]:
         """qpos (n, nq), mocap positions (n, k, 3) and quaternions (n, k, 4) of states (q (n, 12), t (n,))."""

@@ -21,7 +21,7 @@ from capturecli.errors import StageFailed
 from capturecli.robot.grasp import palm_in_object
 from capturecli.robot.ik import solve_palm_ik
 from capturecli.robot.mjcf import ARMS
-from capturecli.robot.model import DualArm, palm_placement
+from capturecli.robot.model import DualArm, palm_jacobian, palm_placement
 from capturecli.scenario.env import object_pose_riding
 from capturecli.spatial import Array
 
@@ -163,14 +163,33 @@ def _grasp(s: Scenario, arms: DualArm, arm: str, q: Array, roll: float, T_w_o: p
     return PalmGrasp(roll, T_o_p, reached)
 
 
-def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker) -> PrecontactPosture:
+def _smallest_singular_value(arms: DualArm, arm: str, q_arm: Array) -> float:
+    q = pin.neutral(arms.model)
+    q[arms.q_slice[arm]] = q_arm
+    return float(np.linalg.svd(palm_jacobian(arms, arms.new_data(), q, arm), compute_uv=False)[-1])
+
+
+def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, *, T_world_object: pin.SE3 | None = None,
+                       q_ref_rad: Array | None = None, min_singular_value: float = 0.0) -> PrecontactPosture:
     """q_T for scenario `s`. Raises StageFailed naming the arm and distance if a palm target is out of reach,
-    or the closest colliding pair if every posture is in collision at T."""
+    or the closest colliding pair if every posture is in collision at T.
+
+    T_world_object: where the object is at T (default: where it rides the platform to); q_ref_rad: the
+    posture to stay close to (default: the start); min_singular_value: leave out IK solutions whose palm
+    Jacobian's smallest singular value is below it. A closed-loop run re-targets with these
+    (closedloop/retarget.py)."""
     T = s.phases.precontact_end_s
-    T_w_o = object_placement_at(s, T)
-    q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
+    T_w_o = object_placement_at(s, T) if T_world_object is None else T_world_object
+    q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad] if q_ref_rad is None else np.asarray(q_ref_rad)
     rng = np.random.default_rng(s.seed)
     sols = {arm: _arm_solutions(s, arms, arm, T_w_o, q0, rng) for arm in ARMS}
+    if min_singular_value > 0.0:
+        sols = {arm: [f for f in found if _smallest_singular_value(arms, arm, f.q_arm) >= min_singular_value]
+                for arm, found in sols.items()}
+        for arm, found in sols.items():
+            if not found:
+                raise StageFailed(f"every IK solution of the {arm} arm's pre-contact posture is near a singularity "
+                                  f"(smallest singular value of the palm Jacobian below {min_singular_value:g})")
     combos = sorted(((a, b) for a in sols["left"] for b in sols["right"]),
                     key=lambda ab: ab[0].distance_rad ** 2 + ab[1].distance_rad ** 2)
     for left, right in combos:

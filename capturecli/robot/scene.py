@@ -38,6 +38,16 @@ PLATFORM_FRICTION = (1.0, 0.02, 0.0001)
 # The arms' own weight is compensated through the joint actuators (within their effort limits), as a UR5
 # controller does with its dynamic model; the payload (the box) is not.
 ROBOT_GRAVITY_COMPENSATION = 1.0
+# The platform is kinematic: it follows env(t) whatever touches it. MuJoCo has no kinematic bodies (a mocap
+# body has no velocity, so a box on it would not ride), so the platform is a free body that is placed at its
+# env(t) pose and velocity before every physics step (KinematicPlatform) and is too heavy for anything to
+# move within a step: 1e7 kg (its weight is compensated). Measured on the V-A box 0.1 m off-centre on its
+# platform, 10 s, no robot contact (tests/contact/test_platform.py): 200 kg reset every control period crept
+# 18.7 mm, 1e7 kg 0.0002 mm. So heavy a body needs a tighter solver tolerance: at MuJoCo's default 1e-8 the
+# Newton solver stops early (its tolerance is scaled by the mean inertia) and the same box crept 7 mm;
+# at 1e-12 it does not.
+PLATFORM_MASS_KG = 1e7
+SOLVER_TOLERANCE = 1e-12
 
 
 @dataclass(frozen=True)
@@ -77,14 +87,16 @@ def _add_shape(body: mujoco.MjsBody, obstacle: Obstacle) -> None:
 
 
 def build_scene(
-    s: Scenario, robot_margin_m: float = 0.0, edit_spec: Callable[[mujoco.MjSpec], None] | None = None
+    s: Scenario, robot_margin_m: float = 0.0, edit_spec: Callable[[mujoco.MjSpec], None] | None = None,
+    object_com_m: Array | None = None,
 ) -> MjScene:
     """Compile the MuJoCo scene of a scenario.
 
     robot_margin_m > 0 makes MuJoCo report robot contacts up to that distance (for clearance checks while
     planning); the physics uses 0. `edit_spec`, if given, may change the finished spec before it is
     compiled (e.g. a collision checker's own pairs and margins); it must not add or remove bodies, joints
-    or geoms.
+    or geoms. object_com_m: the object's centre of mass in frame O (default: its centroid; a simulated truth
+    may differ, scenario/world.py).
     """
     spec = mujoco.MjSpec.from_string(dual_arm_mjcf(s.robot))
     opt = spec.option
@@ -93,6 +105,7 @@ def build_scene(
     opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     opt.solver = mujoco.mjtSolver.mjSOL_NEWTON
     opt.iterations = 100
+    opt.tolerance = SOLVER_TOLERANCE
     opt.impratio = IMPRATIO
     # One world: the scenario's gravity (off for the paper's gravity-free V-B cases) for the physics too.
     opt.gravity = [0.0, 0.0, -s.postcontact.gravity_m_s2 if s.postcontact.gravity else 0.0]
@@ -118,7 +131,7 @@ def build_scene(
     plat = world.add_body(name="platform", gravcomp=1.0)
     plat.add_freejoint(name="platform_free")
     plat.add_geom(name="platform", type=mujoco.mjtGeom.mjGEOM_BOX, size=[x / 2 for x in s.platform.size_m],
-                  mass=200.0, contype=ENV_BIT, conaffinity=OBJECT_BIT, friction=list(PLATFORM_FRICTION),
+                  mass=PLATFORM_MASS_KG, contype=ENV_BIT, conaffinity=OBJECT_BIT, friction=list(PLATFORM_FRICTION),
                   condim=4, rgba=[0.3, 0.45, 0.7, 1])
 
     obj = world.add_body(name="object")
@@ -126,6 +139,8 @@ def build_scene(
     I = s.object.inertia_diag_kg_m2
     obj.mass = s.object.mass_kg
     obj.inertia = I.tolist()
+    if object_com_m is not None:
+        obj.ipos = np.asarray(object_com_m, dtype=float).tolist()
     obj.explicitinertial = True
     obj.add_geom(name="object", type=mujoco.mjtGeom.mjGEOM_BOX, size=[x / 2 for x in s.object.size_m],
                  contype=OBJECT_BIT, conaffinity=ENV_BIT | ROBOT_BIT, condim=4, friction=palm_friction,
@@ -205,3 +220,21 @@ def set_robot(scene: MjScene, data: mujoco.MjData, q: Array, qd: Array | None = 
     data.qpos[scene.robot_qpos] = q
     if qd is not None:
         data.qvel[scene.robot_dof] = qd
+
+
+class KinematicPlatform:
+    """The platform's pose and velocity from env(t) at the physics steps t0 + i h, i = 0 .. n_steps - 1,
+    computed once; `place(data, i)` puts it there (see PLATFORM_MASS_KG)."""
+
+    def __init__(self, scene: MjScene, s: Scenario, t0_s: float, h_s: float, n_steps: int) -> None:
+        t = t0_s + np.arange(max(n_steps, 1)) * h_s
+        p, R = s.platform.motion.pose_at(t)
+        v, w = s.platform.motion.twist_at(t)
+        self.qpos = np.column_stack([p, quat_wxyz_from_rotation(R)])
+        self.qvel = np.column_stack([v, np.einsum("nji,nj->ni", R, w)])  # angular velocity in the body frame
+        self.q_adr = slice(scene.platform_qpos, scene.platform_qpos + 7)
+        self.v_adr = slice(scene.platform_dof, scene.platform_dof + 6)
+
+    def place(self, data: mujoco.MjData, i: int) -> None:
+        data.qpos[self.q_adr] = self.qpos[i]
+        data.qvel[self.v_adr] = self.qvel[i]

@@ -7,7 +7,11 @@ from pathlib import Path
 from capturecli.scenario.models import Scenario
 from capturecli.yamlio import content_hash, load_model, parse_yaml, validate_data
 
-__all__ = ["Scenario", "load_scenario", "scenario_from_text", "scenario_hash"]
+__all__ = ["SIMULATION_SECTIONS", "Scenario", "load_scenario", "planning_hash", "scenario_from_text", "scenario_hash"]
+
+# Sections only the simulation reads (the truth, the sensors, what the controller does with them, when a
+# capture counts as a success): the planning stages' artifacts do not depend on them.
+SIMULATION_SECTIONS = ("world", "sensing", "estimation", "success")
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -24,3 +28,9 @@ def scenario_from_text(text: str, source: str = "<scenario>") -> Scenario:
 def scenario_hash(s: Scenario) -> str:
     """Content hash of a scenario (sha256 of its canonical JSON, defaults included)."""
     return content_hash(s)
+
+
+def planning_hash(s: Scenario) -> str:
+    """Content hash of what the planning stages (plan-precontact, optimise-postcontact, scene) read: the
+    scenario without SIMULATION_SECTIONS, so a study of the truth and the sensors re-uses one plan."""
+    return content_hash(s, exclude=set(SIMULATION_SECTIONS))

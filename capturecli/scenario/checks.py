@@ -26,6 +26,7 @@ def check_scenario(s: Scenario) -> None:
     problems += _contact_points_on_faces(s)
     problems += _postcontact_limits(s)
     problems += _contact_schedule(s)
+    problems += _world_keeps_object_on_platform(s)
     if problems:
         raise FieldProblems(problems)
 
@@ -185,3 +186,24 @@ def _contact_schedule(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
                     f"({c.approach_duration_s} s)"))
     return out
 
+
+
+def _world_keeps_object_on_platform(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
+    """Every draw of the object's start offset (section `world`) must leave its centroid on the platform top."""
+    from capturecli.scenario.uncertainty import support
+
+    if s.world is None:
+        return []
+    p_plat, R_plat = (a[0] for a in s.platform.motion.pose_at(0.0))
+    c = R_plat.T @ (s.object.pose.p - p_plat)
+    (x0, x1), (y0, y1) = (support(q) for q in s.world.object.start_offset_m)
+    half = np.asarray(s.platform.size_m[:2]) / 2.0
+    for dx in (x0, x1):
+        for dy in (y0, y1):
+            cc = c[:2] + (R_plat.T @ np.array([dx, dy, 0.0]))[:2]
+            if not np.all(np.abs(cc) <= half):
+                return [(("world", "object", "start_offset_m"),
+                         f"an offset of ({dx:g}, {dy:g}) m puts the object's centroid at ({cc[0]:.3f}, "
+                         f"{cc[1]:.3f}) m in the platform frame, off the platform's top (+-{half[0]:.3f}, "
+                         f"+-{half[1]:.3f}) m; narrow the distribution")]
+    return []

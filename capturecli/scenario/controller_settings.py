@@ -118,6 +118,3 @@ class SimulationConfig(Model):
     impact_window_s: PositiveFloat = Field(
         default=0.05, description="the peak impact force is the largest palm force this long after first contact"
     )
-    goal_tolerance_m: PositiveFloat = Field(
-        default=0.01, description="success needs the box within this distance of its goal at the end"
-    )

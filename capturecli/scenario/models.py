@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from capturecli.robot import ur5
 from capturecli.scenario.base import (
@@ -28,7 +28,10 @@ from capturecli.scenario.controller_settings import ControllerConfig, Simulation
 from capturecli.scenario.motion import Motion
 from capturecli.scenario.postcontact_settings import PostcontactConfig
 from capturecli.scenario.precontact_settings import PrecontactConfig
+from capturecli.scenario.sensing_settings import EstimationConfig, SensingConfig
 from capturecli.scenario.shapes import Shape
+from capturecli.scenario.success_settings import SuccessCriteria
+from capturecli.scenario.world_settings import WorldConfig
 
 ArmName = Literal["left", "right"]
 Face = Literal["+x", "-x", "+y", "-y", "+z", "-z"]
@@ -231,6 +234,24 @@ class Scenario(Model):
     postcontact: PostcontactConfig = Field(default_factory=PostcontactConfig)
     controller: ControllerConfig = Field(default_factory=ControllerConfig)
     simulation: SimulationConfig = Field(default_factory=SimulationConfig)
+    success: SuccessCriteria = Field(default_factory=SuccessCriteria)
+    world: WorldConfig | None = Field(
+        default=None, description="how the simulated truth differs from this scenario (absent: it does not)")
+    sensing: SensingConfig | None = Field(
+        default=None, description="the robot's sensors (absent: ideal force/torque sensors, no object sensor)")
+    estimation: EstimationConfig = Field(default_factory=EstimationConfig)
+
+    @field_validator("world", mode="after")
+    @classmethod
+    def _identity_world_is_none(cls, v: WorldConfig | None) -> WorldConfig | None:
+        """A world equal to the scenario is no world: both scenarios are the same (same hash, same results)."""
+        return None if v is not None and v.is_identity() else v
+
+    @property
+    def senses_object(self) -> bool:
+        """True when the controller acts on an estimate of the sensed object (sensing.object_pose present and
+        estimation enabled), False when it acts on the scenario's prediction."""
+        return self.sensing is not None and self.sensing.object_pose is not None and self.estimation.enabled
 
     @model_validator(mode="after")
     def _consistent(self) -> Scenario:

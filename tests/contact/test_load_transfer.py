@@ -72,7 +72,9 @@ def test_the_force_loop_unloads_the_platform_before_the_switch(default_scenario,
     np.testing.assert_allclose(with_loop.platform_load_n[squeeze], weight, rtol=0.1)
     assert with_loop.platform_load_n[-1] < 0.05 * weight
     # the feedforward alone leaves part of the weight on the platform: the servos hold the palms down
-    assert feedforward_only.platform_load_n[-1] > 0.05 * weight
+    # (2.0 N measured on the kinematic platform; 20 times what the force loop leaves)
+    assert feedforward_only.platform_load_n[-1] > 0.02 * weight
+    assert feedforward_only.platform_load_n[-1] > 20 * with_loop.platform_load_n[-1]
     # the offset found is the platform contact's give under the weight (a fraction of a millimetre), held
     # at zero before the transfer; without the loop there is none
     assert 2e-5 < with_loop.lift_offset_m[-1] < 1e-3

@@ -1,0 +1,1 @@
+"""Estimating the sensed object: sensor models (what the robot measures) and the state estimator."""

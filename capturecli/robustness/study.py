@@ -1,0 +1,100 @@
+"""`capture robustness`: plan once, simulate N drawn worlds, report the success rate and its causes.
+
+Layout of the output folder: plans/ (post.mcap, pre.mcap and the pipeline manifest: planned once, re-used
+while the scenario's planning part is unchanged), trials/<id>/result.json (one per trial, written when it
+ends, so a rerun resumes), results.parquet / results.csv (one row per trial: the drawn values, success,
+the failure's kind and sentence, every metric), summary.json and results.png (success against each drawn
+value).
+"""
+
+from __future__ import annotations
+
+from functools import partial
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import numpy as np
+import pandas as pd
+from scipy.stats import binomtest
+
+from capturecli.errors import BadInput, Infeasible, StageFailed
+from capturecli.jsonio import write_json_atomic
+from capturecli.pipeline import run_stages
+from capturecli.robustness.plot import plot_robustness
+from capturecli.robustness.trials import build_trials, run_trial
+from capturecli.scenario import Scenario
+from capturecli.scenario.world import varied_names
+from capturecli.sweep.executor import run_cases
+from capturecli.sweep.results import results_frame, write_results
+
+MAX_TRIALS = 100_000
+PLANNING = ["optimise-postcontact", "plan-precontact"]
+
+
+class SuccessRate(NamedTuple):
+    """k successes of n trials, the rate and its 95 % confidence interval (Wilson score)."""
+
+    successes: int
+    trials: int
+    rate: float
+    ci_low: float
+    ci_high: float
+
+
+def success_rate(successes: int, trials: int) -> SuccessRate:
+    """The success rate with its Wilson 95 % interval (scipy.stats.binomtest)."""
+    if trials == 0:
+        return SuccessRate(0, 0, float("nan"), float("nan"), float("nan"))
+    ci = binomtest(successes, trials).proportion_ci(confidence_level=0.95, method="wilson")
+    return SuccessRate(successes, trials, successes / trials, float(ci.low), float(ci.high))
+
+
+class RobustnessOutcome(NamedTuple):
+    table: pd.DataFrame
+    rate: SuccessRate
+    causes: dict[str, int]
+    summary: dict[str, Any]
+    files: list[Path]
+
+
+def _plan(s: Scenario, plan_dir: Path) -> None:
+    """The study's plans (once; up to date ones are kept). Raises if the scenario cannot be planned."""
+    for o in run_stages(s, plan_dir, PLANNING):
+        if o.status == "infeasible":
+            raise Infeasible(f"the scenario cannot be captured as planned: {o.stage}: {o.message}")
+        if o.status == "failed":
+            raise StageFailed(f"the scenario cannot be planned, so no trial can run: {o.stage}: {o.message}")
+
+
+def run_robustness(s: Scenario, out_dir: str | Path, trials: int, *, seed: int | None = None, workers: int = 1,
+                   dask_address: str | None = None, keep_logs: bool = False, show_progress: bool = True
+                   ) -> RobustnessOutcome:
+    """Run (or resume) `trials` trials of scenario `s` (module docstring)."""
+    if not 1 <= trials <= MAX_TRIALS:
+        raise BadInput(f"--trials must be between 1 and {MAX_TRIALS}, got {trials}.")
+    if s.world is None and s.sensing is None:
+        raise BadInput(f"scenario {s.name!r} has no `world` or `sensing` section: every trial would be the same "
+                       "run. Describe how the world may differ (see docs/robustness.md).")
+    study_seed = s.seed if seed is None else seed
+    out = Path(out_dir)
+    plan_dir = out / "plans"
+    plan_dir.mkdir(parents=True, exist_ok=True)
+    _plan(s, plan_dir)
+    cases = build_trials(s, study_seed, trials)
+    work = partial(run_trial, plan_dir=str(plan_dir.resolve()), seed=study_seed, keep_log=keep_logs)
+    rows = run_cases(cases, out / "trials", [], [], workers=workers, dask_address=dask_address,
+                     show_progress=show_progress, work=work)
+    names = varied_names(s)
+    df = results_frame(rows, ["trial", *names])
+    parquet, csv = write_results(df, out)
+    ok = df["success"].fillna(False).astype(bool) if "success" in df else pd.Series(False, index=df.index)
+    rate = success_rate(int(ok.sum()), len(df))
+    causes = {str(k): int(v) for k, v in df.loc[~ok, "failure_kind"].value_counts().items()} \
+        if "failure_kind" in df else {}
+    png = plot_robustness(df, names, out / "results.png", f"{s.name}: {rate.successes}/{rate.trials} succeed")
+    times = df["case_time_s"].to_numpy(dtype=float) if "case_time_s" in df else np.zeros(0)
+    summary = {"scenario": s.name, "seed": study_seed, "trials": rate.trials, "successes": rate.successes,
+               "success_rate": rate.rate, "ci95": [rate.ci_low, rate.ci_high], "failure_causes": causes,
+               "drawn": names, "median_trial_s": float(np.median(times)) if times.size else None}
+    write_json_atomic(out / "summary.json", summary)
+    return RobustnessOutcome(df, rate, causes, summary, [parquet, csv, png, out / "summary.json"])
