@@ -1,7 +1,7 @@
 """`capture robustness`: plan once, simulate N drawn worlds, report the success rate and its causes.
 
 Layout of the output folder: plans/ (post.mcap, pre.mcap and the pipeline manifest: planned once, re-used
-while the scenario's planning part is unchanged), trials/<id>/result.json (one per trial, written when it
+while the scenario's planning part is unchanged), cases/<id>/result.json (one per trial, written when it
 ends, so a rerun resumes), results.parquet / results.csv (one row per trial: the drawn values, success,
 the failure's kind and sentence, every metric), summary.json and results.png (success against each drawn
 value).
@@ -82,7 +82,7 @@ def run_robustness(s: Scenario, out_dir: str | Path, trials: int, *, seed: int |
     _plan(s, plan_dir)
     cases = build_trials(s, study_seed, trials)
     work = partial(run_trial, plan_dir=str(plan_dir.resolve()), seed=study_seed, keep_log=keep_logs)
-    rows = run_cases(cases, out / "trials", [], [], workers=workers, dask_address=dask_address,
+    rows = run_cases(cases, out, [], [], workers=workers, dask_address=dask_address,
                      show_progress=show_progress, work=work)
     names = varied_names(s)
     df = results_frame(rows, ["trial", *names])
