@@ -27,7 +27,7 @@ import pinocchio as pin
 from capturecli.artifacts.postcontact_trajectory import PostcontactTrajectory
 from capturecli.artifacts.precontact_plan import PrecontactPlan
 from capturecli.artifacts.simulation_log import EstimateRecord, SimulationRecord
-from capturecli.closedloop.postcontact_replan import PostcontactReplanner
+from capturecli.closedloop.postcontact_replan import PalmsNow, PostcontactReplanner
 from capturecli.closedloop.precontact_motion import PrecontactMotion
 from capturecli.closedloop.retarget import Retargeter, constant_velocity_prediction
 from capturecli.contact.box_motion import BoxState, SensedBoxMotion, estimated_box_state, riding_box_states
@@ -41,7 +41,7 @@ from capturecli.errors import BadInput
 from capturecli.estimation.kalman import ObjectEstimate
 from capturecli.estimation.sensors import WristFtNoise
 from capturecli.estimation.tracking import ObjectTracking
-from capturecli.robot.model import DualArm, load_dual_arm, palm_jacobian
+from capturecli.robot.model import DualArm, load_dual_arm, palm_jacobian, palm_placement
 from capturecli.robot.scene import KinematicPlatform, MjScene, build_scene, set_env, set_robot
 from capturecli.scenario import Scenario
 from capturecli.scenario.world import TrueWorld, sample_world, true_world, world_rng
@@ -136,6 +136,15 @@ def _box_now(sensed: SensedBoxMotion | None, est: ObjectEstimate | None, refs: R
     return refs.box(kr)
 
 
+def _palms_now(arm_model: DualArm, data: pin.Data, q_rad: Array, qd_rad_s: Array, grasp: Grasp, W_master: Array,
+               W_slave: Array) -> PalmsNow:
+    """The palms as the encoders and wrist sensors tell (for the post-contact re-planner)."""
+    T_a = palm_placement(arm_model, data, q_rad, grasp.master)
+    T_b = palm_placement(arm_model, data, q_rad, grasp.slave)
+    J = palm_jacobian(arm_model, data, q_rad, grasp.master, "local_world_aligned")
+    return PalmsNow(T_a, T_b, J @ qd_rad_s[arm_model.q_slice[grasp.master]], W_master, W_slave)
+
+
 def simulate_capture(
     s: Scenario,
     plan: PrecontactPlan,
@@ -212,6 +221,7 @@ def simulate_capture(
     refs: ReferenceTrack | None = None
     grasp: Grasp | None = None
     replanner: PostcontactReplanner | None = None
+    palm_data = arm_model.new_data()
     sensed: SensedBoxMotion | None = None
 
     # Per-instant records (the rest of the log is derived after the loop, vectorised).
@@ -279,11 +289,14 @@ def simulate_capture(
                                                                         grasp.master), box_T)
                 controller = CoordinatedController(s, arm_model, refs, q_T.q_rad[0])
                 if tracking is not None:
-                    replanner = PostcontactReplanner(s, grasp, post, refs)
+                    replanner = PostcontactReplanner(s, grasp, refs)
                     sensed = SensedBoxMotion(refs.t_ramp_s[0])
             assert refs is not None and controller is not None
             if replanner is not None and est is not None:
-                ev = replanner.step(kr, t, est)
+                palms = _palms_now(arm_model, palm_data, qpos[k, qadr], qvel[k, scene.robot_dof], grasp,
+                                   W_meas[grasp.master][k], W_meas[grasp.slave][k]) \
+                    if refs.phase[kr] == Phase.POSTCONTACT else None
+                ev = replanner.step(kr, t, est, palms)
                 if ev is not None:
                     closed_loop_events.append(Event(t, ev.kind, "", ev.detail))
             box = _box_now(sensed, est, refs, kr)

@@ -1,0 +1,108 @@
+"""Receding-horizon re-optimisation of the carried trajectory (post-contact, paper section IV re-posed).
+
+Every 1 / estimation.receding_horizon.rate_hz during post-contact (not in the last FINAL_HOLD_S), the
+post-contact problem is solved again (postcontact/resolver.py: its structure built once, data updated in
+place) from the held box's measured state: its pose in frame P and its rate from the master palm's forward
+kinematics and joint speeds composed with where the palm holds it; over the remaining time to the end of
+post-contact (same knot count); with the mass the wrist sensors measure once they do (estimation/mass.py).
+The new solution replaces the rest of the references: the desired box motion, the relative force and the
+wrench feedforward. Its first state is where the box is, so the references do not jump.
+
+The compute budget: one solve must fit in a control period of the re-solve rate; bench/bench_closedloop.py
+measures the solve times (the simulation itself is not real time: the solution is used from the instant it
+was asked for).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from capturecli.artifacts.postcontact_trajectory import ObjectTrajectory
+from capturecli.contact.box_motion import BoxState
+from capturecli.contact.references import Grasp, ReferenceTrack, postcontact_rows
+from capturecli.scenario import Scenario
+from capturecli.spatial import Array, euler_rate_matrix, rpy_from_rotation
+
+FINAL_HOLD_S = 0.5  # no re-solve this close to the end: the goal is then where the last solution ends
+
+
+class Resolve(NamedTuple):
+    """One re-solve at t_s: its verdict ('solved', 'infeasible', 'failed'), the mass it used (kg), the
+    objective (N^2 s, NaN unless solved) and the solver's time and the whole call's (s)."""
+
+    t_s: float
+    status: str
+    mass_kg: float
+    objective_n2s: float
+    solver_time_s: float
+    call_time_s: float
+
+
+def state_in_P(box: BoxState, p_world_P_m: Array) -> tuple[Array, Array]:
+    """The post-contact state of a box (W) in frame P: x = [p - P origin, roll, pitch, yaw], xdot = [v,
+    Euler-angle rates] (eq 19's form)."""
+    rpy = rpy_from_rotation(box.R_world)
+    rpy_dot = np.linalg.solve(euler_rate_matrix(rpy), box.w_world_rad_s)
+    return np.r_[box.p_world_m - p_world_P_m, rpy], np.r_[box.v_world_m_s, rpy_dot]
+
+
+class RecedingHorizon:
+    """The re-solves of one run (module docstring)."""
+
+    def __init__(self, s: Scenario, grasp: Grasp, refs: ReferenceTrack, k_post: int, p_world_P_m: Array) -> None:
+        from capturecli.postcontact.resolver import PostcontactSolver
+
+        self.s = s
+        self.grasp = grasp
+        self.refs = refs
+        self.k_post = k_post
+        self.p_world_P_m = np.asarray(p_world_P_m, dtype=float)
+        self.solver = PostcontactSolver.from_scenario(s)
+        self.every = max(1, int(round(1.0 / (s.estimation.receding_horizon.rate_hz * s.controller.period_s))))
+        self.t_end = s.phases.postcontact_end_s
+        self.resolves: list[Resolve] = []
+
+    def due(self, k: int) -> bool:
+        """Whether row k (post-contact) re-solves."""
+        return (k >= self.k_post and (k - self.k_post) % self.every == 0
+                and self.refs.t_s[k] <= self.t_end - FINAL_HOLD_S + 1e-9)
+
+    def step(self, k: int, held: BoxState, mass_kg: float | None) -> Resolve:
+        """Re-solve at row k from the held box's state `held` (W) with `mass_kg` (None: the scenario's)."""
+        from capturecli.postcontact.constraints import palm_wrenches_O
+        from capturecli.postcontact.resolver import Solved
+
+        t = float(self.refs.t_s[k])
+        x0, xdot0 = state_in_P(held, self.p_world_P_m)
+        mass = self.s.object.mass_kg if mass_kg is None else float(mass_kg)
+        inertia = self.s.object.inertia_diag_kg_m2 * (mass / self.s.object.mass_kg)
+        r = self.solver.solve(x0, xdot0, horizon_s=self.t_end - t, mass_kg=mass, inertia_object_kg_m2=inertia)
+        if not isinstance(r, Solved):
+            out = Resolve(t, type(r).__name__.lower(), mass, float("nan"), r.solver_time_s, r.call_time_s)
+            self.resolves.append(out)
+            return out
+        rows = np.arange(k, self.refs.t_s.size)
+        tau = self.refs.t_s[rows] - t
+        m = self.solver.resample(r, tau)
+        w = palm_wrenches_O(r.problem, m.u)
+        zeros = np.zeros_like(w[:, 0])
+        traj = ObjectTrajectory(t + m.tau_s, m.x, m.xdot, m.xddot, w[:, 0], w[:, 1], zeros, zeros)
+        box, F_rd, W_a, W_b, net = postcontact_rows(self.grasp, traj, self.p_world_P_m, self.refs.t_s[rows])
+        rf = self.refs
+        rf.p_world_box_m[rows], rf.R_world_box[rows] = box.p_world_m, box.R_world
+        rf.twist_world_box[rows] = np.column_stack([box.v_world_m_s, box.w_world_rad_s])
+        rf.F_rd[rows], rf.W_master_d[rows], rf.W_slave_d[rows], rf.net_force_object_d[rows] = F_rd, W_a, W_b, net
+        out = Resolve(t, "solved", mass, r.objective_n2s, r.solver_time_s, r.call_time_s)
+        self.resolves.append(out)
+        return out
+
+
+def held_box_state(T_world_palm: pin.SE3, twist_world_palm: Array, T_palm_object: pin.SE3) -> BoxState:
+    """The held box (W) from its holding palm's placement and twist [v (at the palm origin); omega] (W)."""
+    T = T_world_palm * T_palm_object
+    r = T.translation - T_world_palm.translation
+    v = twist_world_palm[:3] + np.cross(twist_world_palm[3:], r)
+    return BoxState(T.translation.copy(), T.rotation.copy(), v, twist_world_palm[3:].copy())
