@@ -8,7 +8,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from capturecli.contact.references import Phase, build_references, grasp_from_posture
+from capturecli.contact.box_motion import master_reference
+from capturecli.contact.references import Phase, build_references, grasp_from_posture, palm_in_box
 from capturecli.errors import BadInput
 from capturecli.robot.grasp import contact_frame
 from capturecli.robot.model import load_dual_arm
@@ -23,6 +24,12 @@ def setup(default_scenario):
     grasp = grasp_from_posture(s, arms, q)
     post = lift_trajectory(s)
     return s, arms, q, grasp, post, build_references(s, grasp, post)
+
+
+def _master(r):  # noqa: ANN001, ANN202 - the master's world reference on every row (pose, local twist)
+    refs = [master_reference(r, k, r.box(k)) for k in range(r.t_s.size)]
+    return (np.array([m.p_world_m for m in refs]), np.array([m.R_world for m in refs]),
+            np.array([m.twist_local for m in refs]))
 
 
 def test_grasp_puts_the_palms_on_the_faces(setup) -> None:
@@ -44,14 +51,27 @@ def test_rates_are_the_derivatives_of_the_poses(setup) -> None:
     dt = r.t_s[1] - r.t_s[0]
     k = np.arange(1, r.t_s.size - 1)
     k = k[r.phase[k - 1] == r.phase[k + 1]]  # not across a phase switch (post-contact starts with a jump)
-    # master: local twist vs central differences of the world pose, expressed in the palm frame (tolerance:
-    # the differences' own error dt^2 / 6 times the jerk: ~5e-5 m/s where the velocity match starts)
-    v = (r.p_world_master_m[k + 1] - r.p_world_master_m[k - 1]) / (2 * dt)
-    v_local = np.einsum("nji,nj->ni", r.R_world_master[k], v)
-    np.testing.assert_allclose(r.twist_master_local[k, :3], v_local, atol=1e-4)
-    w = np.array([pin.log3(r.R_world_master[i + 1] @ r.R_world_master[i - 1].T) for i in k]) / (2 * dt)
-    np.testing.assert_allclose(r.twist_master_local[k, 3:], np.einsum("nji,nj->ni", r.R_world_master[k], w),
-                               atol=1e-4)
+    # master (composed from the box it rides on): local twist vs central differences of the world pose,
+    # expressed in the palm frame (tolerance: the differences' own error dt^2 / 6 times the jerk: ~5e-5 m/s
+    # where the velocity match starts)
+    p, R, tw = _master(r)
+    v = (p[k + 1] - p[k - 1]) / (2 * dt)
+    np.testing.assert_allclose(tw[k, :3], np.einsum("nji,nj->ni", R[k], v), atol=1e-4)
+    w = np.array([pin.log3(R[i + 1] @ R[i - 1].T) for i in k]) / (2 * dt)
+    np.testing.assert_allclose(tw[k, 3:], np.einsum("nji,nj->ni", R[k], w), atol=1e-4)
+    # the palm-in-box rates alone, where they are largest (the approach), against fine differences
+    s, grasp = setup[0], setup[3]
+    D, T0 = s.controller.approach_duration_s, s.phases.precontact_end_s
+    approach = k[r.phase[k] == Phase.APPROACH]
+    x = (r.t_s[approach] - T0) / D
+    h = 1e-6
+    for arm in ("left", "right"):
+        exact = palm_in_box(grasp, arm, x, np.full(x.size, 1.0 / D))
+        hi, lo = palm_in_box(grasp, arm, x + h / D, 0 * x), palm_in_box(grasp, arm, x - h / D, 0 * x)
+        np.testing.assert_allclose(exact.v_m_s, (hi.p_m - lo.p_m) / (2 * h), atol=1e-8)
+        w = np.array([pin.log3(a @ b.T) for a, b in zip(hi.R, lo.R, strict=True)]) / (2 * h)
+        np.testing.assert_allclose(exact.w_rad_s, w, atol=1e-8)
+        assert np.abs(exact.v_m_s).max() > 0.02  # the palms do move in the box during the approach
     # relative: d/dt p_ab
     np.testing.assert_allclose(r.xdot_rd[k, :3], (r.p_ab_m[k + 1] - r.p_ab_m[k - 1]) / (2 * dt), atol=1e-4)
     approach = r.phase == Phase.APPROACH
@@ -72,7 +92,7 @@ def test_desired_relative_force_ramps_to_the_first_wrench_and_follows_the_pairs(
     np.testing.assert_allclose(r.F_rd[post, 2], -65.0, atol=1e-9)
     np.testing.assert_allclose(r.F_rd[post, :2], 0.0, atol=1e-9)  # equal shares of the weight: no shear
     # the desired pair carries the weight in post-contact (each palm half of m (a - g))
-    up = r.R_world_master[post][:, 2, :]  # world z in the palm frame, per row
+    up = _master(r)[1][post][:, 2, :]  # world z in the palm frame, per row
     lift_share = np.einsum("ni,ni->n", up, r.W_master_d[post, :3])
     assert np.all(lift_share > 0.5 * s.object.mass_kg * 9.81 * 0.9)
 

@@ -19,8 +19,8 @@ G = np.array([0.0, 0.0, -9.81])
 
 
 def _squeezing(s, standoff_m: float):
-    """Both palms `standoff_m` off the faces (negative: pressed in) of the box at t = 12.5 s, held by the
-    servos; the physics stepped 1 s so it settles."""
+    """Both palms `standoff_m` off the faces (negative: pressed in) of the box where it is at t = 12.5 s,
+    held by the servos, the platform stopped there; the physics stepped 1 s so it settles."""
     arms = load_dual_arm(s.robot)
     p, R = (a[0] for a in object_pose_riding(s, 12.5))
     q = ELBOW_UP_SEED.copy()
@@ -29,6 +29,7 @@ def _squeezing(s, standoff_m: float):
     scene = build_scene(s)
     d = scene.new_data()
     set_env(scene, d, s, 12.5)
+    d.qvel[:] = 0.0  # the platform and the box stand still: this is about sensing, not the moving platform
     set_robot(scene, d, q)
     d.act[scene.model.actuator_actadr[scene.robot_actuators]] = q
     d.ctrl[:] = 0.0
