@@ -11,18 +11,21 @@ the palm holds it (fixed at that instant from the estimate), and the wrist senso
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from capturecli.closedloop.receding_horizon import RecedingHorizon, held_box_state
 from capturecli.contact.load_transfer import net_palm_force_world
-from capturecli.contact.references import Phase, ReferenceTrack
+from capturecli.contact.references import Grasp, Phase, ReferenceTrack
 from capturecli.estimation.kalman import ObjectEstimate
 from capturecli.estimation.mass import MassEstimator
 from capturecli.scenario import Scenario
 from capturecli.spatial import Array
+
+if TYPE_CHECKING:
+    from capturecli.postcontact.resolver import PostcontactSolver
 
 MASS_SETTLE_S = 0.2  # the mass is estimated from this long after the switch on (the load has moved over)
 
@@ -56,8 +59,9 @@ class PostcontactReplanner:
     """Re-anchors the desired trajectory on the estimated box when post-contact starts, then re-optimises it
     (module docstring)."""
 
-    def __init__(self, s: Scenario, grasp, refs: ReferenceTrack) -> None:  # noqa: ANN001 - Grasp
+    def __init__(self, s: Scenario, grasp: Grasp, refs: ReferenceTrack, solver: PostcontactSolver | None) -> None:
         self.s = s
+        self.solver = solver
         self.grasp = grasp
         self.refs = refs
         self.k_post = int(np.flatnonzero(refs.phase == Phase.POSTCONTACT)[0])
@@ -86,7 +90,8 @@ class PostcontactReplanner:
         held = held_box_state(palms.T_world_master, palms.twist_world_master, self.T_palm_object)
         m = self.mass.estimate_kg
         res = self.horizon.step(k, held, m)
-        mass = "the scenario's mass" if m is None else f"the measured mass {m:.2f} kg"
+        mass = f"the scenario's mass {res.mass_kg:.2f} kg" if m is None or res.mass_kg != m else \
+            f"the measured mass {m:.2f} kg"
         return ReplanEvent("resolve", f"re-optimised over the last {self.horizon.t_end - t_s:.2f} s with {mass}: "
                            f"{res.status} (solver {res.solver_time_s * 1e3:.1f} ms, call "
                            f"{res.call_time_s * 1e3:.1f} ms)")
@@ -95,7 +100,7 @@ class PostcontactReplanner:
         shift = shift_postcontact_rows(self.refs, k, est.p_world_m)
         self.p_world_P_m = self.refs.p_world_box_m[k].copy()
         self.T_palm_object = palms.T_world_master.inverse() * pin.SE3(est.R_world, est.p_world_m)
-        if self.s.estimation.receding_horizon.enabled:
-            self.horizon = RecedingHorizon(self.s, self.grasp, self.refs, k, self.p_world_P_m)
+        if self.solver is not None:
+            self.horizon = RecedingHorizon(self.s, self.grasp, self.refs, k, self.p_world_P_m, self.solver)
         return ReplanEvent("reanchor", f"post-contact trajectory moved {np.linalg.norm(shift) * 1e3:.1f} mm onto "
                            f"the estimated box ({np.round(shift * 1e3, 1).tolist()} mm)")

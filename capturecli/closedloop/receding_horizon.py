@@ -4,7 +4,10 @@ Every 1 / estimation.receding_horizon.rate_hz during post-contact (not in the la
 post-contact problem is solved again (postcontact/resolver.py: its structure built once, data updated in
 place) from the held box's measured state: its pose in frame P and its rate from the master palm's forward
 kinematics and joint speeds composed with where the palm holds it; over the remaining time to the end of
-post-contact (same knot count); with the mass the wrist sensors measure once they do (estimation/mass.py).
+post-contact (same knot count); with the mass the wrist sensors measure once they do (estimation/mass.py),
+or with the scenario's mass when no motion carries the measured one within the limits (a heavier box on
+less friction may need more squeeze than the wrench limits allow at the design friction margin: it is then
+carried on the plan's feedforward and the servos' stiffness, as without re-optimisation).
 The new solution replaces the rest of the references: the desired box motion, the relative force and the
 wrench feedforward. Its first state is where the box is, so the references do not jump.
 
@@ -15,7 +18,7 @@ was asked for).
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -25,6 +28,9 @@ from capturecli.contact.box_motion import BoxState
 from capturecli.contact.references import Grasp, ReferenceTrack, postcontact_rows
 from capturecli.scenario import Scenario
 from capturecli.spatial import Array, euler_rate_matrix, rpy_from_rotation
+
+if TYPE_CHECKING:
+    from capturecli.postcontact.resolver import PostcontactSolver
 
 FINAL_HOLD_S = 0.5  # no re-solve this close to the end: the goal is then where the last solution ends
 
@@ -49,18 +55,30 @@ def state_in_P(box: BoxState, p_world_P_m: Array) -> tuple[Array, Array]:
     return np.r_[box.p_world_m - p_world_P_m, rpy], np.r_[box.v_world_m_s, rpy_dot]
 
 
+def receding_horizon_solver(s: Scenario) -> PostcontactSolver:
+    """The re-solves' solver, its structure built (one solve from the scenario's own start): call before the
+    run, so that building it (about a second) is not counted as a control step."""
+    from capturecli.postcontact.resolver import PostcontactSolver
+
+    knots = s.estimation.receding_horizon.knots
+    planned = s if knots is None else s.model_copy(update={"postcontact": s.postcontact.model_copy(
+        update={"knots": knots})})
+    solver = PostcontactSolver.from_scenario(planned)
+    solver.solve(solver.problem.x0, solver.problem.xdot0)
+    return solver
+
+
 class RecedingHorizon:
     """The re-solves of one run (module docstring)."""
 
-    def __init__(self, s: Scenario, grasp: Grasp, refs: ReferenceTrack, k_post: int, p_world_P_m: Array) -> None:
-        from capturecli.postcontact.resolver import PostcontactSolver
-
+    def __init__(self, s: Scenario, grasp: Grasp, refs: ReferenceTrack, k_post: int, p_world_P_m: Array,
+                 solver: PostcontactSolver) -> None:
         self.s = s
         self.grasp = grasp
         self.refs = refs
         self.k_post = k_post
         self.p_world_P_m = np.asarray(p_world_P_m, dtype=float)
-        self.solver = PostcontactSolver.from_scenario(s)
+        self.solver = solver
         self.every = max(1, int(round(1.0 / (s.estimation.receding_horizon.rate_hz * s.controller.period_s))))
         self.t_end = s.phases.postcontact_end_s
         self.resolves: list[Resolve] = []
@@ -77,11 +95,17 @@ class RecedingHorizon:
 
         t = float(self.refs.t_s[k])
         x0, xdot0 = state_in_P(held, self.p_world_P_m)
-        mass = self.s.object.mass_kg if mass_kg is None else float(mass_kg)
-        inertia = self.s.object.inertia_diag_kg_m2 * (mass / self.s.object.mass_kg)
-        r = self.solver.solve(x0, xdot0, horizon_s=self.t_end - t, mass_kg=mass, inertia_object_kg_m2=inertia)
+        nominal = self.s.object.mass_kg
+        masses = [nominal] if mass_kg is None or abs(mass_kg - nominal) < 1e-9 else [float(mass_kg), nominal]
+        solver_s = call_s = 0.0
+        for mass in masses:  # the measured mass; if no plan carries it within the limits, the scenario's
+            inertia = self.s.object.inertia_diag_kg_m2 * (mass / nominal)
+            r = self.solver.solve(x0, xdot0, horizon_s=self.t_end - t, mass_kg=mass, inertia_object_kg_m2=inertia)
+            solver_s, call_s = solver_s + r.solver_time_s, call_s + r.call_time_s
+            if isinstance(r, Solved):
+                break
         if not isinstance(r, Solved):
-            out = Resolve(t, type(r).__name__.lower(), mass, float("nan"), r.solver_time_s, r.call_time_s)
+            out = Resolve(t, type(r).__name__.lower(), masses[0], float("nan"), solver_s, call_s)
             self.resolves.append(out)
             return out
         rows = np.arange(k, self.refs.t_s.size)
@@ -95,7 +119,7 @@ class RecedingHorizon:
         rf.p_world_box_m[rows], rf.R_world_box[rows] = box.p_world_m, box.R_world
         rf.twist_world_box[rows] = np.column_stack([box.v_world_m_s, box.w_world_rad_s])
         rf.F_rd[rows], rf.W_master_d[rows], rf.W_slave_d[rows], rf.net_force_object_d[rows] = F_rd, W_a, W_b, net
-        out = Resolve(t, "solved", mass, r.objective_n2s, r.solver_time_s, r.call_time_s)
+        out = Resolve(t, "solved", mass, r.objective_n2s, solver_s, call_s)
         self.resolves.append(out)
         return out
 

@@ -85,6 +85,7 @@ class Retargeter:
         self.data = arm_model.new_data()
         self.next_s = 0.0
         self.events: list[RetargetEvent] = []
+        self._searched: tuple[pin.SE3, Array | None, dict[str, pin.SE3], str] | None = None
         # The platform relative to the object as the scenario places it (the estimate is of the object only).
         p_pl, R_pl = (a[0] for a in s.platform.motion.pose_at(0.0))
         T_W_O0 = pin.SE3(s.object.pose.R, s.object.pose.p)
@@ -170,6 +171,15 @@ class Retargeter:
         from capturecli.errors import StageFailed
         from capturecli.precontact.postures import precontact_posture
 
+        last = self._searched
+        if last is not None and np.linalg.norm(last[0].translation - T_W_O.translation) <= self.cfg.tolerance_m:
+            return last[1], last[2], last[3]  # the search (seconds) answers the same for the same object
+        out = self._search(T_W_O, q_final, precontact_posture, StageFailed)
+        self._searched = (T_W_O, *out)
+        return out
+
+    def _search(self, T_W_O: pin.SE3, q_final: Array, precontact_posture, StageFailed  # noqa: ANN001, N803
+                ) -> tuple[Array | None, dict[str, pin.SE3], str]:
         try:
             posture = precontact_posture(self.s, self.arm_model, self.checker, T_world_object=T_W_O,
                                          q_ref_rad=q_final,

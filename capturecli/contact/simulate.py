@@ -29,6 +29,7 @@ from capturecli.artifacts.precontact_plan import PrecontactPlan
 from capturecli.artifacts.simulation_log import EstimateRecord, SimulationRecord
 from capturecli.closedloop.postcontact_replan import PalmsNow, PostcontactReplanner
 from capturecli.closedloop.precontact_motion import PrecontactMotion
+from capturecli.closedloop.receding_horizon import receding_horizon_solver
 from capturecli.closedloop.retarget import Retargeter, constant_velocity_prediction
 from capturecli.contact.box_motion import BoxState, SensedBoxMotion, estimated_box_state, riding_box_states
 from capturecli.contact.collisions import robot_collisions, unwanted_contact_table
@@ -187,6 +188,7 @@ def simulate_capture(
     retargeting = _retargeting(s, arm_model, plan)
     motion = retargeting.motion
     rng = sensing_rng(seed, trial)
+    rh_solver = receding_horizon_solver(s) if s.senses_object and s.estimation.receding_horizon.enabled else None
     tracking = None
     if s.senses_object:
         b0 = riding_box_states(s, np.zeros(1)).at(0)
@@ -289,7 +291,7 @@ def simulate_capture(
                                                                         grasp.master), box_T)
                 controller = CoordinatedController(s, arm_model, refs, q_T.q_rad[0])
                 if tracking is not None:
-                    replanner = PostcontactReplanner(s, grasp, refs)
+                    replanner = PostcontactReplanner(s, grasp, refs, rh_solver)
                     sensed = SensedBoxMotion(refs.t_ramp_s[0])
             assert refs is not None and controller is not None
             if replanner is not None and est is not None:

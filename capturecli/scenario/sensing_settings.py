@@ -96,6 +96,8 @@ class RecedingHorizonConfig(Model):
 
     enabled: bool = True
     rate_hz: Annotated[float, Field(gt=0.0, le=100.0)] = 5.0
+    knots: Annotated[int, Field(ge=5, le=201)] | None = Field(
+        default=None, description="collocation knots of each re-solve (default: postcontact.knots)")
 
 
 class EstimationConfig(Model):
