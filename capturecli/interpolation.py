@@ -10,7 +10,12 @@ from capturecli.spatial import Array
 
 def quintic_blend(s: ArrayLike) -> Array:
     """The fifth-order polynomial 10 s^3 - 15 s^4 + 6 s^5 on s in [0, 1] (clipped outside): goes from 0 to 1
-    with zero first and second derivatives at both ends."""
+    with zero first and second derivatives at both ends.
+
+    scipy's BPoly.from_derivatives([0, 1], [[0, 0, 0], [1, 0, 0]]) is this polynomial (to 1.4e-15), but it
+    measured 1.5-11x slower on 20-2,001 samples (bench/bench_spatial.py) and its last-bit differences,
+    through the contact references, moved the simulated capture's figures by up to 3 % (see
+    contact/impedance.py's _expm): the closed form stays."""
     s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
     return s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
 
