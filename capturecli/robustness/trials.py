@@ -81,7 +81,7 @@ def run_trial(case_dir: str, case_id: str, index: int, inputs: dict[str, Any], s
 
             with ArtifactWriter(d / "sim.mcap", SIMULATION_LOG, s, params={"trial": index, "seed": seed},
                                 command="capture robustness") as w:
-                write_simulation_channels(w, log, s.object.size_m, s.robot.palm_radius_m)
+                write_simulation_channels(w, log)
                 w.summary.update(m._asdict())
     except CaptureError as e:
         row.update(status="failed", success=False, failure_kind="error", failure=e.message, error=e.message)
