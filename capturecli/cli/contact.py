@@ -12,6 +12,7 @@ from rich.table import Table
 from capturecli.cli.common import JsonOpt, OutputOpt, QuietOpt, ScenarioArg, command_line, key_value_table, report
 from capturecli.cli.progress import stage_progress
 from capturecli.errors import StageFailed
+from capturecli.fileio import check_output_path
 from capturecli.scenario import load_scenario
 
 PreOpt = Annotated[Path, typer.Option("--pre", metavar="FILE",
@@ -69,6 +70,7 @@ def simulate_contact(scenario: ScenarioArg, pre: PreOpt, post: PostOpt, output: 
     from capturecli.contact.stage import run_simulate_contact
 
     s = load_scenario(scenario)
+    check_output_path(output, inputs=[scenario, pre, post])
     end = s.phases.postcontact_end_s
     with stage_progress("simulate-contact", end, quiet=quiet) as bar:
         result = run_simulate_contact(s, pre, post, output, command=command_line(),

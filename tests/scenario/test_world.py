@@ -5,9 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from capturecli.artifacts.kinds import POSTCONTACT_TRAJECTORY, PRECONTACT_PLAN
 from capturecli.errors import BadInput
-from capturecli.scenario import Scenario, planning_hash, scenario_from_text, scenario_hash
+from capturecli.scenario import Scenario, scenario_from_text, scenario_hash
 from capturecli.scenario.env import object_pose_riding
+from capturecli.scenario.projection import projection_hash
 from capturecli.scenario.world import sample_world, true_world, varied_names, world_rng
 from tests.helpers import with_sections
 
@@ -22,7 +24,8 @@ def test_the_simulation_sections_do_not_change_what_the_planners_read(default_sc
     s = with_sections(default_scenario, world={"platform": {"speed_scale": {"uniform": [0.8, 1.2]}}},
                       sensing={"object_pose": {"rate_hz": 30.0}})
     assert scenario_hash(s) != scenario_hash(default_scenario)
-    assert planning_hash(s) == planning_hash(default_scenario)
+    for kind in (PRECONTACT_PLAN, POSTCONTACT_TRAJECTORY):  # one plan serves every drawn world
+        assert projection_hash(s, kind.reads) == projection_hash(default_scenario, kind.reads)
 
 
 @pytest.mark.parametrize(("sections", "where", "what"), [
@@ -66,7 +69,7 @@ def test_draws_are_seeded_and_the_truth_is_the_scenario_moved(default_scenario: 
     t = 7.0
     expected = s.object.pose.p + offset + t * np.asarray(w.platform.motion.velocity_m_s)
     np.testing.assert_allclose(object_pose_riding(w, t).p_world_m[0], expected, atol=1e-12)
-    assert w.world is None and planning_hash(w) != planning_hash(s)
+    assert w.world is None and projection_hash(w, PRECONTACT_PLAN.reads) != projection_hash(s, PRECONTACT_PLAN.reads)
 
 
 def test_waypoint_platforms_are_time_scaled_and_turned(default_scenario: Scenario) -> None:
