@@ -95,11 +95,11 @@ def main() -> None:
     rates = {}
     for workers in (1, 2):
         out = tmp / f"study_{workers}"
-        run_robustness(s, out, args.trials, workers=workers, show_progress=False)  # plans
+        run_robustness(s, out, args.trials, workers=workers)  # plans
         for p in (out / "cases").iterdir():
             (p / "result.json").unlink()
         t0 = time.perf_counter()
-        run_robustness(s, out, args.trials, workers=workers, show_progress=False)
+        run_robustness(s, out, args.trials, workers=workers)
         rates[workers] = args.trials / (time.perf_counter() - t0)
     load1 = os.getloadavg()
     print(f"scenario {s.name} with world and sensing; {args.trials} trials; load average {load0[0]:.1f} -> "

@@ -18,13 +18,14 @@ import pandas as pd
 from scipy.stats import binomtest
 
 from capturecli.errors import BadInput, Infeasible, StageFailed
+from capturecli.fileio import ensure_output_dir, locked_dir
 from capturecli.jsonio import write_json_atomic
 from capturecli.pipeline import run_stages
 from capturecli.robustness.plot import plot_robustness
 from capturecli.robustness.trials import build_trials, run_trial
 from capturecli.scenario import Scenario
 from capturecli.scenario.world import varied_names
-from capturecli.sweep.executor import run_cases
+from capturecli.sweep.executor import Progress, run_cases
 from capturecli.sweep.results import results_frame, write_results
 
 MAX_TRIALS = 100_000
@@ -67,23 +68,24 @@ def _plan(s: Scenario, plan_dir: Path) -> None:
 
 
 def run_robustness(s: Scenario, out_dir: str | Path, trials: int, *, seed: int | None = None, workers: int = 1,
-                   dask_address: str | None = None, keep_logs: bool = False, show_progress: bool = True
+                   dask_address: str | None = None, keep_logs: bool = False, on_progress: Progress | None = None
                    ) -> RobustnessOutcome:
-    """Run (or resume) `trials` trials of scenario `s` (module docstring)."""
+    """Run (or resume) `trials` trials of scenario `s` (module docstring); `on_progress(done, total, counts)`
+    follows the trials (counts: ok = the capture succeeded, failed = it did not)."""
     if not 1 <= trials <= MAX_TRIALS:
         raise BadInput(f"--trials must be between 1 and {MAX_TRIALS}, got {trials}.")
     if s.world is None and s.sensing is None:
         raise BadInput(f"scenario {s.name!r} has no `world` or `sensing` section: every trial would be the same "
                        "run. Describe how the world may differ (see docs/robustness.md).")
     study_seed = s.seed if seed is None else seed
-    out = Path(out_dir)
-    plan_dir = out / "plans"
-    plan_dir.mkdir(parents=True, exist_ok=True)
-    _plan(s, plan_dir)
-    cases = build_trials(s, study_seed, trials)
-    work = partial(run_trial, plan_dir=str(plan_dir.resolve()), seed=study_seed, keep_log=keep_logs)
-    rows = run_cases(cases, out, [], [], workers=workers, dask_address=dask_address,
-                     show_progress=show_progress, work=work)
+    out = ensure_output_dir(out_dir)
+    with locked_dir(out, "capture robustness"):
+        plan_dir = out / "plans"
+        _plan(s, plan_dir)
+        cases = build_trials(s, study_seed, trials)
+        work = partial(run_trial, plan_dir=str(plan_dir.resolve()), seed=study_seed, keep_log=keep_logs)
+        rows = run_cases(cases, out, [], [], workers=workers, dask_address=dask_address, on_progress=on_progress,
+                         work=work, task_prefix=f"robustness-{s.name}")
     names = varied_names(s)
     df = results_frame(rows, ["trial", *names])
     parquet, csv = write_results(df, out)

@@ -50,8 +50,8 @@ def _scalars(d: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_trial(case_dir: str, case_id: str, index: int, inputs: dict[str, Any], scenario_json: str | None,
-              error: str | None, stages: list[str], metrics: list[str], *, plan_dir: str, seed: int,
-              keep_log: bool = False) -> dict[str, Any]:
+              error: str | None, stages: list[str], metrics: list[str], key: str = "", *, plan_dir: str,
+              seed: int, keep_log: bool = False) -> dict[str, Any]:
     """Simulate trial `index` with the study's plans; write and return its row (status ok: the capture
     succeeded, failed: it did not or the trial could not run, with why). Never raises for the capture."""
     from capturecli.artifacts.postcontact_trajectory import read_postcontact_trajectory
@@ -60,7 +60,7 @@ def run_trial(case_dir: str, case_id: str, index: int, inputs: dict[str, Any], s
     from capturecli.contact.simulate import simulate_capture
     from capturecli.errors import CaptureError
     from capturecli.jsonio import write_json_atomic
-    from capturecli.sweep.results import RESULT_FILE
+    from capturecli.sweep.results import KEY_FIELD, RESULT_FILE
 
     t0 = time.perf_counter()
     d = Path(case_dir)
@@ -86,5 +86,6 @@ def run_trial(case_dir: str, case_id: str, index: int, inputs: dict[str, Any], s
     except CaptureError as e:
         row.update(status="failed", success=False, failure_kind="error", failure=e.message, error=e.message)
     row["case_time_s"] = time.perf_counter() - t0
+    row[KEY_FIELD] = key
     write_json_atomic(d / RESULT_FILE, row)
     return row

@@ -28,7 +28,7 @@ def short(default_scenario):
 @pytest.fixture(scope="module")
 def study(short, tmp_path_factory):
     out = tmp_path_factory.mktemp("robust")
-    return out, run_robustness(short, out, 2, seed=11, show_progress=False)
+    return out, run_robustness(short, out, 2, seed=11)
 
 
 def test_trials_are_reproducible_and_resume(short, study, tmp_path) -> None:
@@ -39,20 +39,20 @@ def test_trials_are_reproducible_and_resume(short, study, tmp_path) -> None:
             "max_box_tracking_error_post_mm"} <= set(df.columns)
     assert df["platform.speed_scale"].between(0.9, 1.1).all() and df["platform.speed_scale"].nunique() == 2
     # a fresh folder, the same seed: the same drawn values and the same results
-    again = run_robustness(short, tmp_path, 2, seed=11, show_progress=False).table
+    again = run_robustness(short, tmp_path, 2, seed=11).table
     cols = reproducible_columns(df)
     pd.testing.assert_frame_equal(df[cols], again[cols])
     # a rerun of the first folder runs nothing; a lost trial is run again and comes back the same
     trial_dirs = sorted((out / "cases").iterdir())
     stamps = {p.name: (p / "result.json").stat().st_mtime_ns for p in trial_dirs}
     (trial_dirs[1] / "result.json").unlink()
-    resumed = run_robustness(short, out, 2, seed=11, show_progress=False).table
+    resumed = run_robustness(short, out, 2, seed=11).table
     pd.testing.assert_frame_equal(df[cols], resumed[cols])
     for p in trial_dirs:
         changed = (p / "result.json").stat().st_mtime_ns != stamps[p.name]
         assert changed == (p == trial_dirs[1])
     # another seed draws other worlds
-    assert run_robustness(short, tmp_path / "other", 1, seed=12, show_progress=False).table[
+    assert run_robustness(short, tmp_path / "other", 1, seed=12).table[
         "platform.speed_scale"].iloc[0] != df["platform.speed_scale"].iloc[0]
     summary = json.loads((out / "summary.json").read_text())
     assert summary["trials"] == 2 and summary["successes"] == int(df.success.sum())
