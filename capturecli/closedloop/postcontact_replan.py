@@ -6,7 +6,8 @@ the plan put it where the scenario predicts the box. With an object sensor, at t
 instant the desired trajectory is moved to start at the estimated box (frame P's origin is then the estimate,
 and the goal with it), so the master's reference does not jump by the prediction's error. From then on the
 box is held: its state is the master palm's (forward kinematics of the measured joints) composed with where
-the palm holds it (fixed at that instant from the estimate), and the wrist sensors tell its mass.
+the palm holds it (fixed at that instant from the estimate), and the wrist sensors tell its mass once it is
+clear of the platform (LIFT_CLEAR_M above where it was held first).
 """
 
 from __future__ import annotations
@@ -27,7 +28,10 @@ from capturecli.spatial import Array
 if TYPE_CHECKING:
     from capturecli.postcontact.resolver import PostcontactSolver
 
-MASS_SETTLE_S = 0.2  # the mass is estimated from this long after the switch on (the load has moved over)
+# The mass is estimated only from samples taken once the held box is this far above where post-contact took
+# it (the anchor): before, the platform still carries part of its weight (measured on Fig 7's 10 kg box with
+# 1.19x its mass: 6.6 kg estimated 0.2 s after the switch, 11.75 kg for a true 11.86 kg once lifted).
+LIFT_CLEAR_M = 0.005
 
 
 class ReplanEvent(NamedTuple):
@@ -78,7 +82,9 @@ class PostcontactReplanner:
         if k == self.k_post:
             return self._anchor(k, est, palms)
         r = self.refs
-        if t_s >= r.t_s[self.k_post] + MASS_SETTLE_S:
+        assert self.T_palm_object is not None and self.p_world_P_m is not None
+        held = held_box_state(palms.T_world_master, palms.twist_world_master, self.T_palm_object)
+        if held.p_world_m[2] - self.p_world_P_m[2] >= LIFT_CLEAR_M:
             a = np.zeros(3) if k + 1 >= r.t_s.size else (r.twist_world_box[k + 1, :3] - r.twist_world_box[k, :3]) / (
                 r.t_s[k + 1] - r.t_s[k])
             f = net_palm_force_world(palms.T_world_master.rotation, palms.W_master, palms.T_world_slave.rotation,
@@ -86,8 +92,6 @@ class PostcontactReplanner:
             self.mass.update(f, a, self.g)
         if self.horizon is None or not self.horizon.due(k):
             return None
-        assert self.T_palm_object is not None
-        held = held_box_state(palms.T_world_master, palms.twist_world_master, self.T_palm_object)
         m = self.mass.estimate_kg
         res = self.horizon.step(k, held, m)
         mass = f"the scenario's mass {res.mass_kg:.2f} kg" if m is None or res.mass_kg != m else \

@@ -9,7 +9,8 @@ or with the scenario's mass when no motion carries the measured one within the l
 less friction may need more squeeze than the wrench limits allow at the design friction margin: it is then
 carried on the plan's feedforward and the servos' stiffness, as without re-optimisation).
 The new solution replaces the rest of the references: the desired box motion, the relative force and the
-wrench feedforward. Its first state is where the box is, so the references do not jump.
+wrench feedforward. Its first state is where the box is, so the box references do not jump; its wrenches are
+blended in from the previous ones over WRENCH_BLEND_S, so the force references do not either.
 
 The compute budget: one solve must fit in a control period of the re-solve rate; bench/bench_closedloop.py
 measures the solve times (the simulation itself is not real time: the solution is used from the instant it
@@ -26,6 +27,7 @@ import pinocchio as pin
 from capturecli.artifacts.postcontact_trajectory import ObjectTrajectory
 from capturecli.contact.box_motion import BoxState
 from capturecli.contact.references import Grasp, ReferenceTrack, postcontact_rows
+from capturecli.interpolation import quintic_blend
 from capturecli.scenario import Scenario
 from capturecli.spatial import Array, euler_rate_matrix, rpy_from_rotation
 
@@ -33,6 +35,10 @@ if TYPE_CHECKING:
     from capturecli.postcontact.resolver import PostcontactSolver
 
 FINAL_HOLD_S = 0.5  # no re-solve this close to the end: the goal is then where the last solution ends
+# The new solution's wrenches (relative force, feedforwards) are blended in from the previous references over
+# this long (fifth-order blend), so that a changed mass estimate does not step the commanded squeeze: a 50 N
+# step of the desired squeeze left a 44 N transient error of the measured one (Fig 7, 10 kg).
+WRENCH_BLEND_S = 0.2
 
 
 class Resolve(NamedTuple):
@@ -95,6 +101,12 @@ class RecedingHorizon:
 
         t = float(self.refs.t_s[k])
         x0, xdot0 = state_in_P(held, self.p_world_P_m)
+        if self.s.postcontact.orientation == "hold":
+            # The orientation is held (a path, not optimised): start it at rest. With the measured Euler rates
+            # (from the joints' speeds: a few mrad/s, mostly noise) the held path rotates the box, and the
+            # optimum moved it 25 mm along x and back to produce that rotation (V-A, 21 knots); re-solved from
+            # where that took it, the excursion grew to 60 mm and carried an arm into a singularity.
+            xdot0[3:] = 0.0
         nominal = self.s.object.mass_kg
         masses = [nominal] if mass_kg is None or abs(mass_kg - nominal) < 1e-9 else [float(mass_kg), nominal]
         solver_s = call_s = 0.0
@@ -118,7 +130,9 @@ class RecedingHorizon:
         rf = self.refs
         rf.p_world_box_m[rows], rf.R_world_box[rows] = box.p_world_m, box.R_world
         rf.twist_world_box[rows] = np.column_stack([box.v_world_m_s, box.w_world_rad_s])
-        rf.F_rd[rows], rf.W_master_d[rows], rf.W_slave_d[rows], rf.net_force_object_d[rows] = F_rd, W_a, W_b, net
+        b = quintic_blend(np.clip(tau / WRENCH_BLEND_S, 0.0, 1.0))[:, None]
+        for old, new in ((rf.F_rd, F_rd), (rf.W_master_d, W_a), (rf.W_slave_d, W_b), (rf.net_force_object_d, net)):
+            old[rows] += b * (new - old[rows])
         out = Resolve(t, "solved", mass, r.objective_n2s, solver_s, call_s)
         self.resolves.append(out)
         return out

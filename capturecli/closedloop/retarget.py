@@ -8,8 +8,10 @@ from now to T is bent by a correction (precontact_motion.py): a fifth-order blen
 the command stays smooth and starts where the arms are. The bent motion is accepted only if it keeps the
 joint position, speed and acceleration limits at every control instant from now to T and is collision-free
 at every half control period against the obstacles and the estimated object and platform
-(precontact/collision.py), within a work budget of max_checks checks; otherwise the current motion is kept
-and the refusal is an event of the run. A later re-target starts from whatever was accepted.
+(precontact/collision.py), within a work budget of max_checks checks. When the bend is refused, the rest of
+the motion is re-planned (replan.py) from the state replan_lead_s ahead to the new posture, and the new motion
+checked the same way; if that fails too, the current motion is kept and the refusal is an event of the run.
+A later re-target starts from whatever was accepted.
 """
 
 from __future__ import annotations
@@ -21,13 +23,16 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from capturecli.closedloop.carried_path import carried_box_path, carry_problem
 from capturecli.closedloop.precontact_motion import Correction, PrecontactMotion
+from capturecli.closedloop.replan import replan_tail
 from capturecli.robot.ik import solve_palm_ik
 from capturecli.robot.model import DualArm, palm_jacobian, palm_placement
 from capturecli.scenario.motion import Poses
 from capturecli.spatial import Array, rotation_exp
 
 if TYPE_CHECKING:
+    from capturecli.artifacts.postcontact_trajectory import ObjectTrajectory
     from capturecli.precontact.collision import SceneChecker
     from capturecli.scenario import Scenario
 
@@ -41,7 +46,8 @@ IK_ITERATIONS = 400
 
 class RetargetEvent(NamedTuple):
     """One re-target decision at t_s: whether the bent motion was accepted, how far the palm targets moved
-    (m), why it was refused ('' if accepted), the collision checks spent and the wall time it took (s)."""
+    (m), why it was refused ('' if accepted), the collision checks spent and the wall time it took (s), and where
+    an accepted re-plan took over."""
 
     t_s: float
     accepted: bool
@@ -49,6 +55,7 @@ class RetargetEvent(NamedTuple):
     reason: str
     checks: int
     wall_s: float
+    replanned_from_s: float = float("nan")  # a re-plan's start (NaN: a bend of the current motion)
 
 
 ObjectPrediction = Callable[[Array], tuple[Array, Array]]  # t (n,) -> (p (n, 3), R (n, 3, 3)) in W
@@ -70,8 +77,9 @@ class Retargeter:
     relative to the object at T (the grasp the plan set up)."""
 
     def __init__(self, s: Scenario, arm_model: DualArm, motion: PrecontactMotion, checker: SceneChecker,
-                 T_O_palm: dict[str, pin.SE3]) -> None:
+                 T_O_palm: dict[str, pin.SE3], post: ObjectTrajectory | None = None) -> None:
         self.s = s
+        self.post = post  # the carried trajectory: a new posture must be able to carry the box along it
         self.cfg = s.estimation.retarget
         self.arm_model = arm_model
         self.motion = motion
@@ -125,25 +133,49 @@ class Retargeter:
         if shift <= self.cfg.tolerance_m:
             return None
         self._set_prediction(predict)
+        if self.T - t_s < self.cfg.min_gap_s:
+            return self._record(t_s, False, shift, f"too late: {self.T - t_s:.2f} s left, a correction needs "
+                                f"{self.cfg.min_gap_s:g} s", 0, wall0)
         q_new, why = self._same_branch(wanted, q_final)
+        grasps = self.T_O_palm
+        if q_new is not None and (why := self._carry(q_new, grasps, predict)):
+            q_new = None
         if q_new is None:  # another posture for the new targets (another IK branch or palm roll)
-            q_new, grasps, why2 = self._new_posture(T_W_O, q_final)
+            q_new, grasps, why2 = self._new_posture(T_W_O, q_final, predict)
             if q_new is None:
                 return self._record(t_s, False, shift, f"{why}; {why2}", 0, wall0)
-        else:
-            grasps = self.T_O_palm
-        t1 = self.T
-        if t1 - t_s < self.cfg.min_gap_s:
-            return self._record(t_s, False, shift, f"too late: {t1 - t_s:.2f} s left, a correction needs "
-                                f"{self.cfg.min_gap_s:g} s", 0, wall0)
-        correction = Correction(t_s, t1, q_new - q_final)
-        self.motion.corrections.append(correction)
+        self.motion.corrections.append(Correction(t_s, self.T, q_new - q_final))
         reason, checks = self._check(row)
-        if reason:
-            self.motion.corrections.pop()
+        if not reason:
+            self.T_O_palm = grasps
+            return self._record(t_s, True, shift, "", checks, wall0)
+        self.motion.corrections.pop()
+        if not self.cfg.replan:
             return self._record(t_s, False, shift, reason, checks, wall0)
+        return self._replan(t_s, row, shift, q_new, grasps, f"bending: {reason}", checks, wall0)
+
+    def _replan(self, t_s: float, row: int, shift: float, q_new: Array, grasps: dict[str, pin.SE3], bend: str,
+                checks: int, wall0: float) -> RetargetEvent:
+        """Re-plan the motion from `replan_lead_s` after now to q_new (replan.py); the decision."""
+        lead_rows = int(np.ceil(self.cfg.replan_lead_s / self.period - 1e-9))
+        row0 = row + lead_rows
+        t0 = float(self.motion.plan.t_s[min(row0, self.motion.plan.t_s.size - 1)])
+        if row0 >= self.motion.plan.t_s.size - 1 or self.T - t0 < self.cfg.min_gap_s:
+            return self._record(t_s, False, shift, f"{bend}; too late to re-plan", checks, wall0)
+        r = replan_tail(self.s, self.checker, self.motion, row0, q_new, timeout_s=self.cfg.replan_lead_s,
+                        seed=self.s.seed + 7919 * row)
+        checks += r.checks
+        if r.tail is None:
+            return self._record(t_s, False, shift, f"{bend}; re-planning: {r.reason}", checks, wall0)
+        self.motion.tails.append(r.tail)
+        reason, more = self._check(row)
+        checks += more
+        if reason:
+            self.motion.tails.pop()
+            return self._record(t_s, False, shift, f"{bend}; the re-planned motion: {reason}", checks, wall0)
         self.T_O_palm = grasps
-        return self._record(t_s, True, shift, "", checks, wall0)
+        self.next_s = max(self.next_s, t0)  # no re-target before the new motion has started
+        return self._record(t_s, True, shift, "", checks, wall0, replanned_from_s=t0)
 
     def _singular(self, q: Array) -> str:
         """'' if both palms' Jacobians are well away from a singularity at q, else why not."""
@@ -165,7 +197,14 @@ class Retargeter:
         why = self._singular(q_new)
         return (None, why) if why else (q_new, "")
 
-    def _new_posture(self, T_W_O: pin.SE3, q_final: Array) -> tuple[Array | None, dict[str, pin.SE3], str]:
+    def _carry(self, q: Array, T_O_palm: dict[str, pin.SE3], predict: ObjectPrediction) -> str:
+        """Why the arms could not carry the box from posture q with grasp T_O_palm ('' if they could)."""
+        if self.post is None:
+            return ""
+        return carry_problem(self.s, self.arm_model, q, T_O_palm, carried_box_path(self.s, self.post, predict))
+
+    def _new_posture(self, T_W_O: pin.SE3, q_final: Array, predict: ObjectPrediction
+                     ) -> tuple[Array | None, dict[str, pin.SE3], str]:
         """A new pre-contact posture for the object at T_W_O (the planner's posture search, nearest the current
         one), its grasps, or None and why."""
         from capturecli.errors import StageFailed
@@ -174,16 +213,20 @@ class Retargeter:
         last = self._searched
         if last is not None and np.linalg.norm(last[0].translation - T_W_O.translation) <= self.cfg.tolerance_m:
             return last[1], last[2], last[3]  # the search (seconds) answers the same for the same object
-        out = self._search(T_W_O, q_final, precontact_posture, StageFailed)
+        out = self._search(T_W_O, q_final, precontact_posture, StageFailed, predict)
         self._searched = (T_W_O, *out)
         return out
 
-    def _search(self, T_W_O: pin.SE3, q_final: Array, precontact_posture, StageFailed  # noqa: ANN001, N803
-                ) -> tuple[Array | None, dict[str, pin.SE3], str]:
+    def _search(self, T_W_O: pin.SE3, q_final: Array, precontact_posture, StageFailed,  # noqa: ANN001, N803
+                predict: ObjectPrediction) -> tuple[Array | None, dict[str, pin.SE3], str]:
+        def carries(q: Array, grasps: dict) -> bool:  # noqa: ANN001
+            return not self._carry(q, {a: g.T_object_palm for a, g in grasps.items()}, predict)
+
         try:
             posture = precontact_posture(self.s, self.arm_model, self.checker, T_world_object=T_W_O,
                                          q_ref_rad=q_final,
-                                         min_singular_value=self.s.controller.singular_value_threshold)
+                                         min_singular_value=self.s.controller.singular_value_threshold,
+                                         accept=carries)
         except StageFailed as e:
             return None, self.T_O_palm, f"no other posture: {e.message}"
         why = self._singular(posture.q_rad)
@@ -211,9 +254,7 @@ class Retargeter:
         if t.size > self.cfg.max_checks:
             return f"the check of the bent motion needs {t.size} collision checks, over the budget of " \
                    f"{self.cfg.max_checks}", 0
-        # between control instants the plan's samples are joined linearly: off its quintic by < a dt^2 / 8
-        q = np.column_stack([np.interp(t, p.t_s, p.q_rad[:, j]) for j in range(p.q_rad.shape[1])])
-        q = q + self.motion.offset(t).q_rad
+        q = self.motion.sample(t).q_rad
         before = self.checker.checks
         hit = self.checker.first_collision(q, t)
         spent = self.checker.checks - before
@@ -223,8 +264,8 @@ class Retargeter:
             return f"the bent motion collides at t = {t[hit]:.2f} s ({what})", spent
         return "", spent
 
-    def _record(self, t_s: float, accepted: bool, shift: float, reason: str, checks: int, wall0: float
-                ) -> RetargetEvent:
-        e = RetargetEvent(t_s, accepted, shift, reason, checks, time.perf_counter() - wall0)
+    def _record(self, t_s: float, accepted: bool, shift: float, reason: str, checks: int, wall0: float,
+                replanned_from_s: float = float("nan")) -> RetargetEvent:
+        e = RetargetEvent(t_s, accepted, shift, reason, checks, time.perf_counter() - wall0, replanned_from_s)
         self.events.append(e)
         return e

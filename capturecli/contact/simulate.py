@@ -115,7 +115,8 @@ class _Retargeting(NamedTuple):
     motion: PrecontactMotion
 
 
-def _retargeting(s: Scenario, arm_model: DualArm, plan: PrecontactPlan) -> _Retargeting:
+def _retargeting(s: Scenario, arm_model: DualArm, plan: PrecontactPlan, post: PostcontactTrajectory
+                 ) -> _Retargeting:
     """The pre-contact motion, and its re-targeter when the object is sensed and re-targeting is on."""
     motion = PrecontactMotion(plan)
     if not (s.senses_object and s.estimation.retarget.enabled):
@@ -123,7 +124,7 @@ def _retargeting(s: Scenario, arm_model: DualArm, plan: PrecontactPlan) -> _Reta
     from capturecli.precontact.collision import SceneChecker
 
     grasp = grasp_from_posture(s, arm_model, plan.q_precontact_rad, check=False)
-    return _Retargeting(Retargeter(s, arm_model, motion, SceneChecker(s), grasp.T_O_pre), motion)
+    return _Retargeting(Retargeter(s, arm_model, motion, SceneChecker(s), grasp.T_O_pre, post.trajectory), motion)
 
 
 def _box_now(sensed: SensedBoxMotion | None, est: ObjectEstimate | None, refs: ReferenceTrack, kr: int) -> BoxState:
@@ -185,7 +186,7 @@ def simulate_capture(
     scene = build_scene(truth, edit_spec=edit_spec, object_com_m=world.com_offset_m)
     m, d = scene.model, scene.new_data()
     rows = plan_rows(plan, t_grid[k_ref <= 0])  # pre-contact instants and T
-    retargeting = _retargeting(s, arm_model, plan)
+    retargeting = _retargeting(s, arm_model, plan, post)
     motion = retargeting.motion
     rng = sensing_rng(seed, trial)
     rh_solver = receding_horizon_solver(s) if s.senses_object and s.estimation.receding_horizon.enabled else None
@@ -385,7 +386,8 @@ def _retarget_detail(e: object) -> str:
     from capturecli.closedloop.retarget import RetargetEvent
 
     assert isinstance(e, RetargetEvent)
-    what = "re-targeted" if e.accepted else f"re-target refused ({e.reason})"
+    what = ("re-targeted" if np.isnan(e.replanned_from_s) else f"re-planned from t = {e.replanned_from_s:.2f} s") \
+        if e.accepted else f"re-target refused ({e.reason})"
     return f"{what}: the palm targets moved {e.shift_m * 1e3:.1f} mm ({e.checks} checks, {e.wall_s * 1e3:.1f} ms)"
 
 

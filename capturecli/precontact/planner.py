@@ -31,7 +31,7 @@ from capturecli.spatial import Array
 
 
 class SpaceTimePath(NamedTuple):
-    """A solution of eq 1: waypoints t_s (m,) strictly increasing from 0 to T, q_rad (m, 12)."""
+    """A solution of eq 1: waypoints t_s (m,) strictly increasing from the start time (0) to T, q_rad (m, 12)."""
 
     t_s: Array
     q_rad: Array
@@ -84,8 +84,9 @@ def plan_space_time(
     time_weight: float,
     timeout_s: float,
     seed: int,
+    t_start_s: float = 0.0,
 ) -> tuple[SpaceTimePath | None, PlannerStats]:
-    """RRT-Connect from (q_start, 0) to exactly (q_goal, t_goal) within joint bounds [lower, upper].
+    """RRT-Connect from (q_start, t_start) to exactly (q_goal, t_goal) within joint bounds [lower, upper].
 
     Deterministic for a given seed (OMPL's global seed is set to seed + 1: OMPL refuses 0) as long as the
     planner finishes before the timeout. Returns (None, stats) if no path was found in time."""
@@ -100,13 +101,13 @@ def plan_space_time(
     joints.setBounds(bounds)
     v_l2 = float(np.linalg.norm(edges.v_max)) / PEAK_SPEED_FACTOR
     space = ob.SpaceTimeStateSpace(joints, v_l2, time_weight)
-    space.setTimeBounds(0.0, float(t_goal_s))
+    space.setTimeBounds(float(t_start_s), float(t_goal_s))
     si = ob.SpaceInformation(space)
     si.setStateValidityChecker(_StateCheck(si, edges, n))
     si.setMotionValidator(_MotionCheck(si, edges, n))
     si.setup()
     start, goal = si.allocState(), si.allocState()
-    _set(start, q_start_rad, 0.0)
+    _set(start, q_start_rad, t_start_s)
     _set(goal, q_goal_rad, t_goal_s)
     pdef = ob.ProblemDefinition(si)
     pdef.setStartAndGoalStates(start, goal)

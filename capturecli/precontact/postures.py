@@ -12,6 +12,7 @@ the chosen roll) if that moves the arm less and stays collision-free.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -170,14 +171,15 @@ def _smallest_singular_value(arms: DualArm, arm: str, q_arm: Array) -> float:
 
 
 def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, *, T_world_object: pin.SE3 | None = None,
-                       q_ref_rad: Array | None = None, min_singular_value: float = 0.0) -> PrecontactPosture:
+                       q_ref_rad: Array | None = None, min_singular_value: float = 0.0,
+                       accept: Callable[[Array, dict[str, PalmGrasp]], bool] | None = None) -> PrecontactPosture:
     """q_T for scenario `s`. Raises StageFailed naming the arm and distance if a palm target is out of reach,
     or the closest colliding pair if every posture is in collision at T.
 
     T_world_object: where the object is at T (default: where it rides the platform to); q_ref_rad: the
     posture to stay close to (default: the start); min_singular_value: leave out IK solutions whose palm
-    Jacobian's smallest singular value is below it. A closed-loop run re-targets with these
-    (closedloop/retarget.py)."""
+    Jacobian's smallest singular value is below it; accept: leave out postures (q, grasps) for which it is
+    False. A closed-loop run re-targets with these (closedloop/retarget.py)."""
     T = s.phases.precontact_end_s
     T_w_o = object_placement_at(s, T) if T_world_object is None else T_world_object
     q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad] if q_ref_rad is None else np.asarray(q_ref_rad)
@@ -192,6 +194,7 @@ def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, *, T_w
                                   f"(smallest singular value of the palm Jacobian below {min_singular_value:g})")
     combos = sorted(((a, b) for a in sols["left"] for b in sols["right"]),
                     key=lambda ab: ab[0].distance_rad ** 2 + ab[1].distance_rad ** 2)
+    rejected = 0
     for left, right in combos:
         q = np.r_[left.q_arm, right.q_arm]
         if not checker.is_clear(q, T):
@@ -204,7 +207,13 @@ def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, *, T_w
             if checker.is_clear(q_try, T):
                 chosen[arm], q = refined, q_try
         grasps = {arm: _grasp(s, arms, arm, q, chosen[arm].roll_rad, T_w_o) for arm in ARMS}
+        if accept is not None and not accept(q, grasps):
+            rejected += 1
+            continue
         return PrecontactPosture(q, grasps, T_w_o, {arm: len(sols[arm]) for arm in ARMS})
+    if rejected:
+        raise StageFailed(f"none of the {len(combos)} pre-contact postures is acceptable ({rejected} collision-free "
+                          "ones refused by the caller's check)")
     left, right = combos[0]
     worst = checker.contacts(np.r_[left.q_arm, right.q_arm], T)
     raise StageFailed(

@@ -88,6 +88,11 @@ class RetargetConfig(Model):
         "need time within their acceleration limits)")
     min_gap_s: Annotated[float, Field(gt=0.0, le=60.0)] = Field(
         default=0.5, description="a correction takes at least this long (s)")
+    replan: bool = Field(default=True, description="re-plan the rest of the motion (OMPL, as plan-precontact) "
+                         "when bending it onto the new posture collides or breaks a joint limit")
+    replan_lead_s: Annotated[float, Field(gt=0.0, le=5.0)] = Field(
+        default=0.5, description="a re-plan takes over this long after its decision (s): the time it may take "
+        "(the planner's timeout; bench/bench_closedloop.py measures what it takes)")
 
 
 class RecedingHorizonConfig(Model):
@@ -96,8 +101,11 @@ class RecedingHorizonConfig(Model):
 
     enabled: bool = True
     rate_hz: Annotated[float, Field(gt=0.0, le=100.0)] = 5.0
+    # 21 knots: one Clarabel solve of V-A takes 0.35x the time of 51 knots (76 against 220 ms, both measured
+    # on the same loaded machine), to keep a re-solve within the 50 ms budget of issue 10; over the
+    # shrinking horizon (at most postcontact's length) the knots are at most 0.25 s apart on V-A.
     knots: Annotated[int, Field(ge=5, le=201)] | None = Field(
-        default=None, description="collocation knots of each re-solve (default: postcontact.knots)")
+        default=21, description="collocation knots of each re-solve (null: postcontact.knots)")
 
 
 class EstimationConfig(Model):

@@ -1,0 +1,93 @@
+"""Can the arms still carry the box from a new pre-contact posture?
+
+A re-target moves the pre-contact posture, and with it everything after: the palms close on the box where the
+estimate puts it, ride with it to the end of contact, and carry it along the post-contact trajectory re-anchored
+on it (postcontact_replan.py). A posture that is fine at T can lead the arms into a wrist singularity or a joint
+limit while carrying (measured: a V-A trial whose box arrived 11 cm off the prediction re-targeted on the same
+IK branch, then lost the box at 17.7 s with the right palm's smallest Jacobian singular value at 0.005).
+
+`carry_problem` follows the predicted box path (`carried_box_path`: riding the platform at the estimated
+velocity to the end of contact, then the post-contact plan's motion relative to its start) with both palms at
+their contact placements, by small IK steps from the posture (the branch the controller's differential IK
+would stay on), and says where it fails: no IK solution within the joint limits, or, while carrying (post-
+contact), a joint that would have to move faster than CARRY_SPEED_FRACTION of its speed limit on average
+between two samples (what following the box through a singularity asks). While the palms ride the box on the
+platform the speeds are not judged: there the controller's damping passes singular postures slowly (a
+successful trial's left arm went through a smallest singular value of 0.006 at 4 % of its speed limits,
+where the exact path asked 0.4-0.8x). Measured on the logged box paths: the trial above needs 0.52x on the right
+wrist 0.4 s before the box was lost, another lost box 1.45x, and successful V-A and Fig 7 trials less than
+0.15x over their whole paths; 0.3 sits between. The smallest singular value of the palm
+Jacobians is no discriminator: successful trials pass 0.004 during contact, where the controller's damping
+carries them.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pinocchio as pin
+
+from capturecli.contact.references import palm_roll
+from capturecli.robot.grasp import palm_in_object
+from capturecli.robot.ik import solve_palm_ik
+from capturecli.robot.model import DualArm
+from capturecli.spatial import Array, rotation_from_rpy
+
+if TYPE_CHECKING:
+    from capturecli.artifacts.postcontact_trajectory import ObjectTrajectory
+    from capturecli.closedloop.retarget import ObjectPrediction
+    from capturecli.scenario import Scenario
+
+ARMS = ("left", "right")
+CONTACT_STEP_S = 0.5  # the box riding the platform moves little: a sample every half second
+POST_STEP_S = 0.25  # the carried box: four samples a second (V-A lifts 0.2 m in 5 s: 1 cm apart)
+IK_STEP_RAD = 0.05  # small Newton steps stay on the branch (as retarget.py)
+IK_TOLERANCE = 1e-6
+CARRY_SPEED_FRACTION = 0.3  # of each joint's speed limit, averaged over a sample interval (peaks are higher)
+
+
+def carried_box_path(s: Scenario, post: ObjectTrajectory, predict: ObjectPrediction) -> list[tuple[float, pin.SE3]]:
+    """(t, T_W_O) of the box from the end of pre-contact to the end of post-contact, as the estimate predicts it
+    (see the module docstring)."""
+    T, t_c = s.phases.precontact_end_s, s.phases.contact_end_s
+    t_ride = np.r_[np.arange(T, t_c, CONTACT_STEP_S), t_c]
+    p, R = predict(t_ride)
+    out = [(float(t), pin.SE3(R[k], p[k])) for k, t in enumerate(t_ride)]
+    R_c, p_c = R[-1], p[-1]
+    k_post = np.unique(np.searchsorted(post.t_s, np.arange(post.t_s[0], post.t_s[-1] + 1e-9, POST_STEP_S)).clip(
+        0, post.t_s.size - 1))
+    R0_T = rotation_from_rpy(post.x[0, 3:6]).T
+    for k in k_post[1:]:
+        x = post.x[k]
+        out.append((float(post.t_s[k]), pin.SE3(rotation_from_rpy(x[3:6]) @ R0_T @ R_c,
+                                                p_c + x[:3] - post.x[0, :3])))
+    return out
+
+
+def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[str, pin.SE3],
+                  path: list[tuple[float, pin.SE3]]) -> str:
+    """'' if both palms can follow the box along `path` from posture q_rad (12,) with the grasp T_O_pre (each
+    palm's pre-contact placement in O), else where and why not."""
+    contact = {a: palm_in_object(s, a, 0.0, palm_roll(s, a, T_O_pre[a].rotation)) for a in ARMS}
+    v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2) * CARRY_SPEED_FRACTION
+    q = np.asarray(q_rad, dtype=float).copy()
+    t_prev = None
+    for t, T_W_O in path:
+        q_prev = q.copy()
+        carrying = t > s.phases.contact_end_s + 1e-9
+        for a in ARMS:
+            r = solve_palm_ik(arm_model, a, T_W_O * contact[a], q, s.robot.limits, tol=IK_TOLERANCE,
+                              max_step_rad=IK_STEP_RAD, max_iterations=400)
+            if not r.converged:
+                return (f"the {a} palm cannot follow the box it carries at t = {t:.2f} s within the joint limits "
+                        f"(pose error {r.error:.2g} in m and rad)")
+            q = r.q_rad
+        if carrying and t_prev is not None:
+            need = np.abs(q - q_prev) / (t - t_prev) / v_max
+            if need.max() > 1.0:
+                j = int(np.argmax(need))
+                return (f"carrying the box at t = {t:.2f} s, the {ARMS[j // 6]} arm's joint {j % 6} would have to "
+                        f"turn at {need[j] * CARRY_SPEED_FRACTION:.2f}x its speed limit (a singularity on the way)")
+        t_prev = t
+    return ""

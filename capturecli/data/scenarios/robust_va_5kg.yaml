@@ -1,0 +1,52 @@
+# Robustness study (issue 10): Paper section V-A (Table I): a 5 kg box on a platform moving at 0.04 m/s; capture it and lift it
+# The world differs from the scenario the stages plan for (world:), and the object is sensed (sensing:):
+# the acceptance distribution of issue 10. Run: capture robustness robust_va_5kg.yaml --trials 200 -o DIR
+# 0.2 m above the platform in 5 s with palm wrenches limited to +-80 per component, gravity on.
+name: robust_va_5kg
+description: >
+  Paper V-A / Table I. 5 kg box on a platform at 0.04 m/s along +x; the left arm (master) takes the
+  box's -x face, the right arm its +x face; lift 0.2 m in 5 s.
+seed: 0
+robot:
+  master: left
+  left:
+    base: {position_m: [-0.45, 0.0, 0.5], rpy_rad: [0.0, 0.0, 0.0]}
+    q_init_rad: [0.0, -1.5707963267948966, 0.0, -1.5707963267948966, 0.0, 0.0]
+  right:
+    base: {position_m: [0.45, 0.0, 0.5], rpy_rad: [0.0, 0.0, 0.0]}
+    q_init_rad: [0.0, -1.5707963267948966, 0.0, -1.5707963267948966, 0.0, 0.0]
+object:
+  size_m: [0.25, 0.2, 0.2]
+  mass_kg: 5.0
+  pose: {position_m: [-0.5, 0.45, 0.6]}
+  friction: {mu: 0.75, mu_torsion_m: 0.02}
+platform:
+  size_m: [0.5, 0.4, 0.4]
+  motion:
+    type: constant_velocity
+    pose: {position_m: [-0.5, 0.45, 0.3]}
+    velocity_m_s: [0.04, 0.0, 0.0]
+phases: {precontact_end_s: 10.0, contact_end_s: 15.0, postcontact_end_s: 20.0}
+contact:
+  left: {face: "-x"}
+  right: {face: "+x"}
+  standoff_m: 0.05
+postcontact:
+  goal: {position_m: [0.0, 0.0, 0.2], rpy_rad: [0.0, 0.0, 0.0]}
+  wrench_limits: {min: [-80, -80, -80, -80, -80, -80], max: [80, 80, 80, 80, 80, 80]}
+  state_limits:
+    x_min: [0.0, 0.0, 0.0, -3.141592653589793, -3.141592653589793, -3.141592653589793]
+    x_max: [0.6, 0.6, 0.6, 3.141592653589793, 3.141592653589793, 3.141592653589793]
+  gravity: true
+  friction_margin: 2.0
+  knots: 51
+world:                        # uniform distributions, drawn per trial from (seed, trial)
+  platform:
+    speed_scale: {uniform: [0.8, 1.2]}                 # +-20 % platform speed
+    direction_rad: {uniform: [-0.0872665, 0.0872665]}  # +-5 deg heading in the horizontal plane
+  object:
+    mass_scale: {uniform: [0.7, 1.3]}                  # +-30 % mass (inertia scales with it)
+    friction_scale: {uniform: [0.7, 1.3]}              # +-30 % palm-box friction
+    start_offset_m: [{uniform: [-0.05, 0.05]}, {uniform: [-0.05, 0.05]}]   # +-5 cm on the platform
+sensing:
+  object_pose: {rate_hz: 30, latency_s: 0.05, position_noise_m: 0.002, orientation_noise_rad: 0.0174533}
