@@ -10,11 +10,15 @@ IK branch, then lost the box at 17.7 s with the right palm's smallest Jacobian s
 velocity to the end of contact, then the post-contact plan's motion relative to its start) with both palms at
 their contact placements, by small IK steps from the posture (the branch the controller's differential IK
 would stay on), and says where it fails: no IK solution within the joint limits, or, while carrying (post-
-contact), a joint that would have to move faster than CARRY_SPEED_FRACTION of its speed limit on average
-between two samples (what following the box through a singularity asks). While the palms ride the box on the
-platform the speeds are not judged: there the controller's damping passes singular postures slowly (a
-successful trial's left arm went through a smallest singular value of 0.006 at 4 % of its speed limits,
-where the exact path asked 0.4-0.8x). Measured on the logged box paths: the trial above needs 0.52x on the right
+contact), a palm Jacobian whose smallest singular value falls below the controller's damping threshold
+(controller.singular_value_threshold) or a joint that would have to move faster than CARRY_SPEED_FRACTION of
+its speed limit on average between two samples (what following the box through a singularity asks).
+Measured over post-contact: four successful V-A and Fig 7 trials kept both arms' smallest singular values at
+0.087 or more, three lost boxes went down to 0.009-0.012 (the slave cannot then hold the relative force:
+135-151 N measured against 66 N desired before the slip). While the palms ride the box on the platform
+nothing but reachability is judged: there the controller's damping passes singular postures slowly (a
+successful trial's left arm went through 0.006 at 4 % of its speed limits, where the exact path asked
+0.4-0.8x). Measured on the logged box paths: the trial above needs 0.52x on the right
 wrist 0.4 s before the box was lost, another lost box 1.45x, and successful V-A and Fig 7 trials less than
 0.15x over their whole paths; 0.3 sits between. The smallest singular value of the palm
 Jacobians is no discriminator: successful trials pass 0.004 during contact, where the controller's damping
@@ -31,7 +35,7 @@ import pinocchio as pin
 from capturecli.contact.references import palm_roll
 from capturecli.robot.grasp import palm_in_object
 from capturecli.robot.ik import solve_palm_ik
-from capturecli.robot.model import DualArm
+from capturecli.robot.model import DualArm, palm_jacobian
 from capturecli.spatial import Array, rotation_from_rpy
 
 if TYPE_CHECKING:
@@ -71,6 +75,7 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
     palm's pre-contact placement in O), else where and why not."""
     contact = {a: palm_in_object(s, a, 0.0, palm_roll(s, a, T_O_pre[a].rotation)) for a in ARMS}
     v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2) * CARRY_SPEED_FRACTION
+    data, threshold = arm_model.new_data(), s.controller.singular_value_threshold
     q = np.asarray(q_rad, dtype=float).copy()
     t_prev = None
     for t, T_W_O in path:
@@ -83,6 +88,11 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
                 return (f"the {a} palm cannot follow the box it carries at t = {t:.2f} s within the joint limits "
                         f"(pose error {r.error:.2g} in m and rad)")
             q = r.q_rad
+            sigma = float(np.linalg.svd(palm_jacobian(arm_model, data, q, a), compute_uv=False)[-1]) \
+                if carrying else np.inf
+            if sigma < threshold:
+                return (f"carrying the box at t = {t:.2f} s, the {a} arm comes near a singularity (smallest "
+                        f"singular value of its palm Jacobian {sigma:.3g}, below {threshold:g})")
         if carrying and t_prev is not None:
             need = np.abs(q - q_prev) / (t - t_prev) / v_max
             if need.max() > 1.0:

@@ -102,10 +102,12 @@ class RecedingHorizon:
         t = float(self.refs.t_s[k])
         x0, xdot0 = state_in_P(held, self.p_world_P_m)
         if self.s.postcontact.orientation == "hold":
-            # The orientation is held (a path, not optimised): start it at rest. With the measured Euler rates
-            # (from the joints' speeds: a few mrad/s, mostly noise) the held path rotates the box, and the
-            # optimum moved it 25 mm along x and back to produce that rotation (V-A, 21 knots); re-solved from
-            # where that took it, the excursion grew to 60 mm and carried an arm into a singularity.
+            # The orientation is held (a path, not optimised): the re-solve keeps the current reference's, at
+            # rest, and the controller's rotational impedance corrects the box towards it. Re-started from the
+            # measured orientation, every re-solve accepted the tilt the box had taken (V-A, palms on the x
+            # faces: pitch 3 mrad at the first re-solve, 22 mrad 1.4 s later), and the optimum moved the box
+            # along x to turn it back (60 mm out and back), which carried an arm into a singularity.
+            x0[3:] = rpy_from_rotation(self.refs.R_world_box[k])
             xdot0[3:] = 0.0
         nominal = self.s.object.mass_kg
         masses = [nominal] if mass_kg is None or abs(mass_kg - nominal) < 1e-9 else [float(mass_kg), nominal]
