@@ -8,19 +8,19 @@ IK branch, then lost the box at 17.7 s with the right palm's smallest Jacobian s
 
 `carry_problem` follows the predicted box path (`carried_box_path`: riding the platform at the estimated
 velocity to the end of contact, then the post-contact plan's motion relative to its start) with both palms at
-their contact placements, by small IK steps from the posture (the branch the controller's differential IK
-would stay on), and says where it fails: no IK solution within the joint limits, or, while carrying (post-
-contact), a palm Jacobian whose smallest singular value falls below the controller's damping threshold
-(controller.singular_value_threshold) or a joint that would have to move faster than CARRY_SPEED_FRACTION of
-its speed limit on average between two samples (what following the box through a singularity asks).
-Measured over post-contact: four successful V-A and Fig 7 trials kept both arms' smallest singular values at
-0.087 or more, three lost boxes went down to 0.009-0.012 (the slave cannot then hold the relative force:
-135-151 N measured against 66 N desired before the slip). While the palms ride the box on the platform
-nothing but reachability is judged: there the controller's damping passes singular postures slowly (a
-successful trial's left arm went through 0.006 at 4 % of its speed limits, where the exact path asked
-0.4-0.8x). Measured on the logged box paths: the trial above needs 0.52x on the right
-wrist 0.4 s before the box was lost, another lost box 1.45x, and successful V-A and Fig 7 trials less than
-0.15x over their whole paths; 0.3 sits between. The smallest singular value of the palm
+their contact placements, by small IK steps from the posture (the branch the controller's differential IK would
+stay on), and says where it fails: no IK solution within the joint limits, or, while carrying (post-contact), a
+palm Jacobian whose smallest singular value falls below CARRY_MIN_SINGULAR_VALUE or a joint that would have to
+move faster than CARRY_SPEED_FRACTION of its speed limit on average between two samples (what following the box
+through a singularity asks). Measured over post-contact: four successful V-A and Fig 7 trials kept both arms'
+smallest singular values at 0.087 or more, three lost boxes went down to 0.009-0.012 (the slave cannot then hold
+the relative force: 135-151 N measured against 66 N desired before the slip), and the test posture of
+tests/closedloop, which carries its box, passes 0.0205: the threshold is a measured heuristic between these, not
+a guarantee. While the palms ride the box on the platform nothing but reachability is judged: there the
+controller's damping passes singular postures slowly (a successful trial's left arm went through 0.006 at 4 % of
+its speed limits, where the exact path asked 0.4-0.8x). Measured on the logged box paths: the trial above needs
+0.52x on the right wrist 0.4 s before the box was lost, another lost box 1.45x, and successful V-A and Fig 7
+trials less than 0.15x over their whole paths; 0.3 sits between. The smallest singular value of the palm
 Jacobians is no discriminator: successful trials pass 0.004 during contact, where the controller's damping
 carries them.
 """
@@ -48,6 +48,7 @@ CONTACT_STEP_S = 0.5  # the box riding the platform moves little: a sample every
 POST_STEP_S = 0.25  # the carried box: four samples a second (V-A lifts 0.2 m in 5 s: 1 cm apart)
 IK_STEP_RAD = 0.05  # small Newton steps stay on the branch (as retarget.py)
 IK_TOLERANCE = 1e-6
+CARRY_MIN_SINGULAR_VALUE = 0.015  # of each palm Jacobian while carrying (see the module docstring)
 CARRY_SPEED_FRACTION = 0.3  # of each joint's speed limit, averaged over a sample interval (peaks are higher)
 
 
@@ -75,7 +76,7 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
     palm's pre-contact placement in O), else where and why not."""
     contact = {a: palm_in_object(s, a, 0.0, palm_roll(s, a, T_O_pre[a].rotation)) for a in ARMS}
     v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2) * CARRY_SPEED_FRACTION
-    data, threshold = arm_model.new_data(), s.controller.singular_value_threshold
+    data, threshold = arm_model.new_data(), CARRY_MIN_SINGULAR_VALUE
     q = np.asarray(q_rad, dtype=float).copy()
     t_prev = None
     for t, T_W_O in path:

@@ -54,6 +54,8 @@ def replan_tail(s: Scenario, checker: SceneChecker, motion: PrecontactMotion, ro
 
     if not checker.is_clear(q0, t0):
         return done(None, f"the re-plan's start at t = {t0:.2f} s is in collision with the estimated scene")
+    if not checker.is_clear(q_goal_rad, T):
+        return done(None, f"the new posture is in collision with the estimated scene at T = {T:g} s")
     cfg, lim = s.precontact, s.robot.limits
     edges = scenario_edge_checker(s, checker)
     path, stats = plan_space_time(
