@@ -41,6 +41,7 @@ from capturecli.spatial import Array, rotation_from_rpy
 if TYPE_CHECKING:
     from capturecli.artifacts.postcontact_trajectory import ObjectTrajectory
     from capturecli.closedloop.retarget import ObjectPrediction
+    from capturecli.precontact.collision import SceneChecker
     from capturecli.scenario import Scenario
 
 ARMS = ("left", "right")
@@ -71,9 +72,11 @@ def carried_box_path(s: Scenario, post: ObjectTrajectory, predict: ObjectPredict
 
 
 def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[str, pin.SE3],
-                  path: list[tuple[float, pin.SE3]]) -> str:
+                  path: list[tuple[float, pin.SE3]], checker: SceneChecker | None = None) -> str:
     """'' if both palms can follow the box along `path` from posture q_rad (12,) with the grasp T_O_pre (each
-    palm's pre-contact placement in O), else where and why not."""
+    palm's pre-contact placement in O), else where and why not. With a checker, the arms must also keep their
+    clearances at every sample from everything but the object they hold (the platform, the obstacles and
+    each other: a Fig 7 trial's upper arm hit the platform while riding)."""
     contact = {a: palm_in_object(s, a, 0.0, palm_roll(s, a, T_O_pre[a].rotation)) for a in ARMS}
     v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2) * CARRY_SPEED_FRACTION
     data, threshold = arm_model.new_data(), CARRY_MIN_SINGULAR_VALUE
@@ -89,6 +92,11 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
                 return (f"the {a} palm cannot follow the box it carries at t = {t:.2f} s within the joint limits "
                         f"(pose error {r.error:.2g} in m and rad)")
             q = r.q_rad
+        if checker is not None:
+            hits = [c for c in checker.contacts(q, t) if "object" not in (c.geom_a, c.geom_b)]
+            if hits:
+                return f"{'carrying' if carrying else 'riding with'} the box at t = {t:.2f} s: {hits[0].describe()}"
+        for a in ARMS:
             sigma = float(np.linalg.svd(palm_jacobian(arm_model, data, q, a), compute_uv=False)[-1]) \
                 if carrying else np.inf
             if sigma < threshold:

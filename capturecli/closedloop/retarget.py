@@ -201,7 +201,8 @@ class Retargeter:
         """Why the arms could not carry the box from posture q with grasp T_O_palm ('' if they could)."""
         if self.post is None:
             return ""
-        return carry_problem(self.s, self.arm_model, q, T_O_palm, carried_box_path(self.s, self.post, predict))
+        return carry_problem(self.s, self.arm_model, q, T_O_palm, carried_box_path(self.s, self.post, predict),
+                             self.checker)
 
     def _new_posture(self, T_W_O: pin.SE3, q_final: Array, predict: ObjectPrediction
                      ) -> tuple[Array | None, dict[str, pin.SE3], str]:

@@ -99,6 +99,9 @@ def test_the_carry_check_follows_a_reachable_path_and_refuses_an_unreachable_one
     p_c, R_c = ride[-1][1].translation, ride[-1][1].rotation
     lift = ride + [(t_c + 0.25 * k, pin.SE3(R_c, p_c + np.array([0.0, 0.0, 0.01 * k]))) for k in range(1, 21)]
     assert carry_problem(s, arms, q_T, grasp, lift) == ""
+    assert carry_problem(s, arms, q_T, grasp, lift, SceneChecker(s)) == ""  # clear of the platform and each other
+    low = lift + [(t_c + 5.5, pin.SE3(R_c, p_c + np.array([0.0, 0.0, -0.35])))]  # down through the platform
+    assert "platform" in carry_problem(s, arms, q_T, grasp, low, SceneChecker(s))
     too_high = lift + [(t_c + 5.5, pin.SE3(R_c, p_c + np.array([0.0, 0.0, 1.5])))]
     why = carry_problem(s, arms, q_T, grasp, too_high)
     assert "cannot follow" in why and "t = 20.50 s" in why
