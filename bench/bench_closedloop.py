@@ -8,7 +8,7 @@ In one run, on a scenario with `world` and `sensing` (default: V-A with the issu
   (the whole call, and the solver's part), medians and maxima against the 50 ms budget of issue 10;
 - `capture robustness` with 1 and 2 workers on the same trials: trials per second and the speed-up.
 
-    .venv/bin/python bench/bench_closedloop.py [--scenario FILE] [--trials 6]
+    .venv/bin/python bench/bench_closedloop.py [--scenario FILE] [--trials 6]   (default: scenarios/robust_va_5kg.yaml)
 """
 
 from __future__ import annotations
@@ -38,22 +38,7 @@ RESOLVE = re.compile(r"solver ([\d.]+) ms, call ([\d.]+) ms")
 
 
 def _uncertain(path: str | None) -> Scenario:
-    if path:
-        return load_scenario(path)
-    import math
-
-    import yaml
-
-    d = yaml.safe_load((ROOT / "scenarios/paper_va_5kg.yaml").read_text())
-    d["world"] = {"platform": {"speed_scale": {"uniform": [0.8, 1.2]},
-                               "direction_rad": {"uniform": [-math.radians(5), math.radians(5)]}},
-                  "object": {"mass_scale": {"uniform": [0.7, 1.3]}, "friction_scale": {"uniform": [0.7, 1.3]},
-                             "start_offset_m": [{"uniform": [-0.05, 0.05]}, {"uniform": [-0.05, 0.05]}]}}
-    d["sensing"] = {"object_pose": {"rate_hz": 30.0, "latency_s": 0.05, "position_noise_m": 0.002,
-                                    "orientation_noise_rad": math.radians(1.0)}}
-    from capturecli.scenario import scenario_from_text
-
-    return scenario_from_text(yaml.safe_dump(d), "<bench scenario>")
+    return load_scenario(path or str(ROOT / "scenarios/robust_va_5kg.yaml"))
 
 
 def _stats(xs: list[float]) -> str:
@@ -78,7 +63,7 @@ def main() -> None:
     t0 = time.perf_counter()
     simulate_capture(nominal, plan, post)
     open_loop_s = time.perf_counter() - t0
-    trial_s, retarget_ms, checks, resolve_ms, solver_ms, ok = [], [], [], [], [], 0
+    trial_s, retarget_ms, checks, replan_ms, replan_checks, resolve_ms, solver_ms, ok = [], [], [], [], [], [], [], 0
     for i in range(args.trials):
         t0 = time.perf_counter()
         log = simulate_capture(s, plan, post, trial=i)
@@ -86,8 +71,9 @@ def main() -> None:
         ok += capture_metrics(s, log).success
         for e in log.events:
             if e.kind == "retarget" and (m := MS.search(e.detail)):
-                checks.append(float(m.group(1)))
-                retarget_ms.append(float(m.group(2)))
+                replanned = "re-plan" in e.detail  # a re-plan, or a refusal after trying one
+                (replan_checks if replanned else checks).append(float(m.group(1)))
+                (replan_ms if replanned else retarget_ms).append(float(m.group(2)))
             elif e.kind == "resolve" and (m := RESOLVE.search(e.detail)):
                 solver_ms.append(float(m.group(1)))
                 resolve_ms.append(float(m.group(2)))
@@ -107,6 +93,9 @@ def main() -> None:
     print(f"trial (in-process, wall): median {statistics.median(trial_s):.2f} s; open-loop capture of the nominal "
           f"world {open_loop_s:.2f} s (x{statistics.median(trial_s) / open_loop_s:.2f}); {ok}/{args.trials} succeed")
     print(f"re-target decisions (wall ms): {_stats(retarget_ms)}; collision checks each: {_stats(checks)}")
+    print(f"decisions that re-planned (wall ms, posture search + OMPL + checks; the stated lead is "
+          f"{s.estimation.retarget.replan_lead_s * 1e3:.0f} ms): {_stats(replan_ms)}; checks each: "
+          f"{_stats(replan_checks)}")
     print(f"receding-horizon re-solves (ms): whole call {_stats(resolve_ms)}; solver {_stats(solver_ms)}; "
           f"budget 50 ms: {sum(x <= 50.0 for x in resolve_ms)}/{len(resolve_ms)} within")
     print(f"capture robustness: 1 worker {rates[1]:.3f} trials/s, 2 workers {rates[2]:.3f} trials/s "

@@ -50,6 +50,10 @@ POST_STEP_S = 0.25  # the carried box: four samples a second (V-A lifts 0.2 m in
 IK_STEP_RAD = 0.05  # small Newton steps stay on the branch (as retarget.py)
 IK_TOLERANCE = 1e-6
 CARRY_MIN_SINGULAR_VALUE = 0.015  # of each palm Jacobian while carrying (see the module docstring)
+# While riding and carrying, pairs are refused closer than this (not the planner's clearances: the path the
+# controller takes differs from this IK path by millimetres, and the planner's 15 mm between an arm's own wrist
+# and palm plate refused postures whose captures succeed).
+CARRY_CLEARANCE_M = 0.005
 CARRY_SPEED_FRACTION = 0.3  # of each joint's speed limit, averaged over a sample interval (peaks are higher)
 
 
@@ -74,8 +78,8 @@ def carried_box_path(s: Scenario, post: ObjectTrajectory, predict: ObjectPredict
 def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[str, pin.SE3],
                   path: list[tuple[float, pin.SE3]], checker: SceneChecker | None = None) -> str:
     """'' if both palms can follow the box along `path` from posture q_rad (12,) with the grasp T_O_pre (each
-    palm's pre-contact placement in O), else where and why not. With a checker, the arms must also keep their
-    clearances at every sample from everything but the object they hold (the platform, the obstacles and
+    palm's pre-contact placement in O), else where and why not. With a checker, the arms must also stay
+    CARRY_CLEARANCE_M from everything but the object they hold at every sample (the platform, the obstacles and
     each other: a Fig 7 trial's upper arm hit the platform while riding)."""
     contact = {a: palm_in_object(s, a, 0.0, palm_roll(s, a, T_O_pre[a].rotation)) for a in ARMS}
     v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2) * CARRY_SPEED_FRACTION
@@ -93,7 +97,8 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
                         f"(pose error {r.error:.2g} in m and rad)")
             q = r.q_rad
         if checker is not None:
-            hits = [c for c in checker.contacts(q, t) if "object" not in (c.geom_a, c.geom_b)]
+            hits = [c for c in checker.contacts(q, t)
+                    if "object" not in (c.geom_a, c.geom_b) and c.distance_m < CARRY_CLEARANCE_M]
             if hits:
                 return f"{'carrying' if carrying else 'riding with'} the box at t = {t:.2f} s: {hits[0].describe()}"
         for a in ARMS:

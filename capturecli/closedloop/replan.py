@@ -28,6 +28,7 @@ if TYPE_CHECKING:
     from capturecli.scenario import Scenario
 
 FADE_S = 1.0  # the start state's velocity and acceleration fade out over this long (or what is left to T)
+WALL_LIMIT_S = 30.0  # a safety net only: the work budget stops the planner first on any machine it was run on
 
 
 class Replan(NamedTuple):
@@ -41,8 +42,10 @@ class Replan(NamedTuple):
 
 
 def replan_tail(s: Scenario, checker: SceneChecker, motion: PrecontactMotion, row0: int, q_goal_rad: Array,
-                *, timeout_s: float, seed: int) -> Replan:
-    """Plan the motion from plan row `row0` (its commanded state) to q_goal_rad at the end of pre-contact."""
+                *, max_checks: int, seed: int, timeout_s: float = WALL_LIMIT_S) -> Replan:
+    """Plan the motion from plan row `row0` (its commanded state) to q_goal_rad at the end of pre-contact, within
+    max_checks collision checks of RRT-Connect (a work budget, so that a run is the same on any machine; the
+    wall-time timeout_s is only a safety net)."""
     wall0, checks0 = time.perf_counter(), checker.checks
     T = s.phases.precontact_end_s
     t0 = float(motion.plan.t_s[row0])
@@ -61,9 +64,10 @@ def replan_tail(s: Scenario, checker: SceneChecker, motion: PrecontactMotion, ro
     path, stats = plan_space_time(
         edges, q0, q_goal_rad, T, np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2),
         planner_range=cfg.planner_range, time_weight=cfg.time_weight, timeout_s=timeout_s, seed=seed,
-        t_start_s=t0)
+        t_start_s=t0, max_checks=max_checks)
     if path is None:
-        return done(None, f"no re-plan from t = {t0:.2f} s within {timeout_s:g} s ({stats.states} states)")
+        return done(None, f"no re-plan from t = {t0:.2f} s within {stats.collision_checks} collision checks "
+                    f"({stats.states} states, {stats.planning_time_s:.2f} s)")
     path = rebalance_times(shortcut(path, edges, cfg.shortcut_rounds, np.random.default_rng(seed)), edges)
     trajectory = RestToRestTrajectory(path.t_s, path.q_rad)
     if not trajectory.within_limits(edges.v_max, edges.a_max):

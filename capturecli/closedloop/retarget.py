@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from capturecli.closedloop.carried_path import carried_box_path, carry_problem
+from capturecli.closedloop.carried_path import CARRY_MIN_SINGULAR_VALUE, carried_box_path, carry_problem
 from capturecli.closedloop.precontact_motion import Correction, PrecontactMotion
 from capturecli.closedloop.replan import replan_tail
 from capturecli.robot.ik import solve_palm_ik
@@ -42,6 +42,9 @@ IK_TOLERANCE = 1e-7  # m and rad (log6 norm): far below the re-target tolerance
 # large step near a wrist singularity can jump to another branch, seen as a 1.6 rad wrist turn).
 IK_STEP_RAD = 0.05
 IK_ITERATIONS = 400
+# A posture search checks whether the arms could carry the box from at most this many collision-free postures
+# (nearest first): without a bound one search ran 750 carry checks (41 s).
+MAX_CARRY_CANDIDATES = 8
 
 
 class RetargetEvent(NamedTuple):
@@ -72,6 +75,26 @@ def constant_velocity_prediction(t0_s: float, p_m: Array, R: Array, v_m_s: Array
     return poses
 
 
+_BRANCHES: dict[str, dict[str, list[tuple[float, Array]]]] = {}
+
+
+def ik_branches(s: Scenario, arm_model: DualArm, checker: SceneChecker) -> dict[str, list[tuple[float, Array]]]:
+    """Every arm's IK solutions (palm roll, joint angles) for the pre-contact posture the scenario predicts: the
+    starts of every re-target's posture search (each solution moved onto the new target stays on its branch).
+    One full search (random seeds, seconds) per scenario and process, made before the run starts; a function
+    of the scenario alone, so every trial searches from the same starts whatever ran before it."""
+    from capturecli.precontact.postures import precontact_posture
+    from capturecli.scenario import scenario_hash
+
+    key = scenario_hash(s)
+    if key not in _BRANCHES:
+        found = precontact_posture(s, arm_model, checker).solutions
+        assert found is not None
+        _BRANCHES.clear()  # one scenario at a time: a study's
+        _BRANCHES[key] = found
+    return _BRANCHES[key]
+
+
 class Retargeter:
     """Re-targets the pre-contact motion `motion` (module docstring). T_O_palm: each palm's planned placement
     relative to the object at T (the grasp the plan set up)."""
@@ -80,6 +103,7 @@ class Retargeter:
                  T_O_palm: dict[str, pin.SE3], post: ObjectTrajectory | None = None) -> None:
         self.s = s
         self.post = post  # the carried trajectory: a new posture must be able to carry the box along it
+        self.branches = ik_branches(s, arm_model, checker)
         self.cfg = s.estimation.retarget
         self.arm_model = arm_model
         self.motion = motion
@@ -162,7 +186,7 @@ class Retargeter:
         t0 = float(self.motion.plan.t_s[min(row0, self.motion.plan.t_s.size - 1)])
         if row0 >= self.motion.plan.t_s.size - 1 or self.T - t0 < self.cfg.min_gap_s:
             return self._record(t_s, False, shift, f"{bend}; too late to re-plan", checks, wall0)
-        r = replan_tail(self.s, self.checker, self.motion, row0, q_new, timeout_s=self.cfg.replan_lead_s,
+        r = replan_tail(self.s, self.checker, self.motion, row0, q_new, max_checks=self.cfg.replan_max_checks,
                         seed=self.s.seed + 7919 * row)
         checks += r.checks
         if r.tail is None:
@@ -178,10 +202,11 @@ class Retargeter:
         return self._record(t_s, True, shift, "", checks, wall0, replanned_from_s=t0)
 
     def _singular(self, q: Array) -> str:
-        """'' if both palms' Jacobians are well away from a singularity at q, else why not."""
+        """'' if both palms' Jacobians are away from a singularity at q, else why not (the carry check's floor:
+        below the controller's damping threshold, 0.05, successful captures pass 0.004 while riding)."""
         for a in ARMS:
             sigma = float(np.linalg.svd(palm_jacobian(self.arm_model, self.data, q, a), compute_uv=False)[-1])
-            if sigma < self.s.controller.singular_value_threshold:
+            if sigma < CARRY_MIN_SINGULAR_VALUE:
                 return f"the {a} arm's posture is near a singularity (smallest singular value {sigma:.3g})"
         return ""
 
@@ -220,14 +245,18 @@ class Retargeter:
 
     def _search(self, T_W_O: pin.SE3, q_final: Array, precontact_posture, StageFailed,  # noqa: ANN001, N803
                 predict: ObjectPrediction) -> tuple[Array | None, dict[str, pin.SE3], str]:
+        tried = [0]
+
         def carries(q: Array, grasps: dict) -> bool:  # noqa: ANN001
-            return not self._carry(q, {a: g.T_object_palm for a, g in grasps.items()}, predict)
+            tried[0] += 1  # the nearest few collision-free postures only: each check is about 30 IK solves
+            return tried[0] <= MAX_CARRY_CANDIDATES and not self._carry(
+                q, {a: g.T_object_palm for a, g in grasps.items()}, predict)
 
         try:
             posture = precontact_posture(self.s, self.arm_model, self.checker, T_world_object=T_W_O,
                                          q_ref_rad=q_final,
-                                         min_singular_value=self.s.controller.singular_value_threshold,
-                                         accept=carries)
+                                         min_singular_value=CARRY_MIN_SINGULAR_VALUE,
+                                         accept=carries, starts=self.branches)
         except StageFailed as e:
             return None, self.T_O_palm, f"no other posture: {e.message}"
         why = self._singular(posture.q_rad)

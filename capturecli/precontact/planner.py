@@ -85,8 +85,11 @@ def plan_space_time(
     timeout_s: float,
     seed: int,
     t_start_s: float = 0.0,
+    max_checks: int | None = None,
 ) -> tuple[SpaceTimePath | None, PlannerStats]:
-    """RRT-Connect from (q_start, t_start) to exactly (q_goal, t_goal) within joint bounds [lower, upper].
+    """RRT-Connect from (q_start, t_start) to exactly (q_goal, t_goal) within joint bounds [lower, upper],
+    until solved, timeout_s has passed or (if given) max_checks collision checks are spent (a work budget:
+    unlike the timeout, it stops at the same point whatever the machine's load).
 
     Deterministic for a given seed (OMPL's global seed is set to seed + 1: OMPL refuses 0) as long as the
     planner finishes before the timeout. Returns (None, stats) if no path was found in time."""
@@ -117,7 +120,13 @@ def plan_space_time(
     planner.setup()
     checks0, motions0 = edges.checker.checks, edges.counters.motions
     t0 = time.perf_counter()
-    status = planner.solve(ob.timedPlannerTerminationCondition(timeout_s))
+    stop = ob.timedPlannerTerminationCondition(timeout_s)
+    if max_checks is not None:
+        budget = checks0 + max_checks
+        stop = ob.plannerOrTerminationCondition(
+            stop, ob.PlannerTerminationCondition(lambda: edges.checker.checks >= budget))
+    status = planner.solve(stop)
+    del stop
     elapsed = time.perf_counter() - t0
     solved = bool(status) and pdef.hasExactSolution()
     data = ob.PlannerData(si)

@@ -45,12 +45,14 @@ class PalmGrasp(NamedTuple):
 
 
 class PrecontactPosture(NamedTuple):
-    """q_T (12,) rad, the palms' placements, the object at T and how many IK solutions were compared."""
+    """q_T (12,) rad, the palms' placements, the object at T, how many IK solutions were compared, and those
+    solutions per arm as (palm roll (rad), the arm's joint angles (6,)): starts for a later search."""
 
     q_rad: Array
     grasps: dict[str, PalmGrasp]
     T_world_object: pin.SE3
     candidates: dict[str, int]
+    solutions: dict[str, list[tuple[float, Array]]] | None = None
 
 
 class _Solution(NamedTuple):
@@ -109,31 +111,41 @@ def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: flo
     )
 
 
-def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Array, rng: np.random.Generator
-                   ) -> list[_Solution]:
+def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Array, rng: np.random.Generator,
+                   starts: list[tuple[float, Array]] | None = None) -> list[_Solution]:
     cfg, lim = s.precontact, s.robot.limits
     lo, hi = np.asarray(lim.position_min_rad), np.asarray(lim.position_max_rad)
     sl = arms.q_slice[arm]
-    targets = [(float(roll), T_w_o * palm_in_object(s, arm, s.contact.standoff_m, float(roll)))
-               for roll in np.linspace(-np.pi, np.pi, cfg.palm_rolls, endpoint=False)]
+
+    def target(roll: float) -> pin.SE3:
+        return T_w_o * palm_in_object(s, arm, s.contact.standoff_m, float(roll))
+
+    rolls = np.linspace(-np.pi, np.pi, cfg.palm_rolls, endpoint=False)
     reach = reach_bound_m(arms, arm)
-    dist = shoulder_distance_m(arms, arm, targets[0][1].translation)  # the roll turns the palm in place
+    dist = shoulder_distance_m(arms, arm, target(rolls[0]).translation)  # the roll turns the palm in place
     if dist > reach:
-        raise _unreachable(s, arm, targets[0][1], dist, reach, np.inf)
-    seeds = [q0] + [rng.uniform(-np.pi, np.pi, 12) for _ in range(cfg.ik_seeds - 1)]
+        raise _unreachable(s, arm, target(rolls[0]), dist, reach, np.inf)
+    if starts is None:
+        seeds = [q0] + [rng.uniform(-np.pi, np.pi, 12) for _ in range(cfg.ik_seeds - 1)]
+        tries = [(float(roll), seed) for roll in rolls for seed in seeds]
+    else:  # each known solution, moved onto the new target (its branch), and the reference posture
+        tries = [(float(roll), q0) for roll in rolls]
+        for roll, q_arm in starts:
+            seed = q0.copy()
+            seed[sl] = q_arm
+            tries.append((roll, seed))
     found: list[_Solution] = []
     best_error = np.inf
-    for roll, target in targets:
-        for seed in seeds:
-            r = solve_palm_ik(arms, arm, target, seed, lim, tol=IK_TOL)
-            best_error = min(best_error, r.error)
-            if not r.converged:
-                continue
-            q_arm = closest_turn(r.q_rad[sl], q0[sl], lo, hi)
-            if not any(np.abs(q_arm - f.q_arm).max() < 1e-6 for f in found):
-                found.append(_Solution(q_arm, roll, float(np.linalg.norm(q_arm - q0[sl]))))
+    for roll, seed in tries:
+        r = solve_palm_ik(arms, arm, target(roll), seed, lim, tol=IK_TOL)
+        best_error = min(best_error, r.error)
+        if not r.converged:
+            continue
+        q_arm = closest_turn(r.q_rad[sl], q0[sl], lo, hi)
+        if not any(np.abs(q_arm - f.q_arm).max() < 1e-6 for f in found):
+            found.append(_Solution(q_arm, roll, float(np.linalg.norm(q_arm - q0[sl]))))
     if not found:
-        raise _unreachable(s, arm, targets[0][1], dist, reach, best_error)
+        raise _unreachable(s, arm, target(rolls[0]), dist, reach, best_error)
     return sorted(found, key=lambda f: f.distance_rad)
 
 
@@ -172,19 +184,23 @@ def _smallest_singular_value(arms: DualArm, arm: str, q_arm: Array) -> float:
 
 def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, *, T_world_object: pin.SE3 | None = None,
                        q_ref_rad: Array | None = None, min_singular_value: float = 0.0,
-                       accept: Callable[[Array, dict[str, PalmGrasp]], bool] | None = None) -> PrecontactPosture:
+                       accept: Callable[[Array, dict[str, PalmGrasp]], bool] | None = None,
+                       starts: dict[str, list[tuple[float, Array]]] | None = None) -> PrecontactPosture:
     """q_T for scenario `s`. Raises StageFailed naming the arm and distance if a palm target is out of reach,
     or the closest colliding pair if every posture is in collision at T.
 
     T_world_object: where the object is at T (default: where it rides the platform to); q_ref_rad: the
     posture to stay close to (default: the start); min_singular_value: leave out IK solutions whose palm
     Jacobian's smallest singular value is below it; accept: leave out postures (q, grasps) for which it is
-    False. A closed-loop run re-targets with these (closedloop/retarget.py)."""
+    False; starts: IK starts per arm (roll, joint angles), e.g. an earlier search's `solutions`, instead of the
+    random seeds (far fewer IK solves, each from a nearby solution). A closed-loop run re-targets with these
+    (closedloop/retarget.py)."""
     T = s.phases.precontact_end_s
     T_w_o = object_placement_at(s, T) if T_world_object is None else T_world_object
     q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad] if q_ref_rad is None else np.asarray(q_ref_rad)
     rng = np.random.default_rng(s.seed)
-    sols = {arm: _arm_solutions(s, arms, arm, T_w_o, q0, rng) for arm in ARMS}
+    sols = {arm: _arm_solutions(s, arms, arm, T_w_o, q0, rng, None if starts is None else starts[arm]) for arm in ARMS}
+    solutions = {arm: [(f.roll_rad, f.q_arm) for f in found] for arm, found in sols.items()}
     if min_singular_value > 0.0:
         sols = {arm: [f for f in found if _smallest_singular_value(arms, arm, f.q_arm) >= min_singular_value]
                 for arm, found in sols.items()}
@@ -210,7 +226,7 @@ def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, *, T_w
         if accept is not None and not accept(q, grasps):
             rejected += 1
             continue
-        return PrecontactPosture(q, grasps, T_w_o, {arm: len(sols[arm]) for arm in ARMS})
+        return PrecontactPosture(q, grasps, T_w_o, {arm: len(sols[arm]) for arm in ARMS}, solutions)
     if rejected:
         raise StageFailed(f"none of the {len(combos)} pre-contact postures is acceptable ({rejected} collision-free "
                           "ones refused by the caller's check)")
