@@ -3,9 +3,10 @@ initial velocity, and take the wrenches it needs by inverse dynamics.
 
 The path is the fifth-order blend x0 + (xf - x0) b(tau / T) (capturecli.interpolation.quintic_blend), at
 rest at both ends. The object arrives with the rate xdot0, so the palms must first remove that momentum:
-the path is discontinuous in velocity at the start, an impulse m v0 (0.2 N s for 5 kg at 0.04 m/s). It is
-applied over the first control period (a controller at that period cannot act faster), so its force, and
-the naive method's peak, depend on that period (the paper's 144 N came from its simulator's step).
+the path is discontinuous in velocity at the start, an impulse m v0 (0.2 N s for 5 kg at 0.04 m/s). By
+default it is applied over the first control period (a controller at that period cannot act faster), so its
+planned force depends on that period; scenario `postcontact.naive_impulse: none` leaves it out (the path's
+own wrenches, as the paper describes its naive method; postcontact/stage.py passes None).
 The total wrench is split between the palms by `allocate_wrench` (cones and floor held, force limits not:
 the summary lists where they are exceeded).
 """

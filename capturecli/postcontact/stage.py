@@ -77,7 +77,8 @@ def optimise_postcontact(s: Scenario, method: Method = "optimal") -> Postcontact
                        iterations=sol.iterations, solve_time_s=sol.solve_time_s, build_time_s=sol.build_time_s,
                        objective_n2s=sol.objective_n2s, variables=sol.variables, constraints=sol.constraints)
     else:
-        period = s.controller.period_s
+        # the start impulse over the first control period, or none (postcontact.naive_impulse)
+        period = s.controller.period_s if s.postcontact.naive_impulse == "control_period" else None
         knots = naive_motion(pb, np.linspace(0.0, pb.horizon_s, pb.knots), impulse_duration_s=period)
         traj = naive_motion(pb, tau, impulse_duration_s=period)
         summary.update(status="computed", solver="inverse dynamics", iterations=0,

@@ -87,6 +87,14 @@ class PostcontactConfig(Model):
     )
     knots: Annotated[int, Field(ge=3, le=2001)] = 51
     collocation: Literal["hermite_simpson", "trapezoidal"] = "hermite_simpson"
+    naive_impulse: Literal["control_period", "none"] = Field(
+        default="control_period",
+        description=(
+            "the naive baseline's wrenches at the start: 'control_period' adds the impulse that stops the "
+            "object's initial rate, spread over the first control period; 'none' gives the interpolated path's "
+            "own wrenches alone (the paper's naive method: the physics then takes the momentum)"
+        ),
+    )
     orientation: Literal["hold", "free"] = Field(
         default="hold",
         description=(
