@@ -60,11 +60,14 @@ def scenario_table(s: Scenario) -> Table:
     t.add_row("  limits", f"wrench {fmt_vec(pc.wrench_limits.min)} .. {fmt_vec(pc.wrench_limits.max)}; "
               f"x {fmt_vec(np.array(pc.state_limits.bounds()[0]))} .. {fmt_vec(np.array(pc.state_limits.bounds()[1]))}")
     t.add_row("  solver", f"gravity {'on' if pc.gravity else 'off'}, {pc.knots} knots, {pc.collocation}, "
-              f"friction margin {pc.friction_margin:g}")
+              f"friction margin {pc.friction_margin:g}; naive impulse: {pc.naive_impulse}")
     t.add_row("controller", f"period {s.controller.period_s * 1e3:g} ms; impedance M "
               f"{fmt_vec(s.controller.impedance.mass)} B {fmt_vec(s.controller.impedance.damping)} "
               f"K {fmt_vec(s.controller.impedance.stiffness)}")
-    t.add_row("simulation", f"timestep {s.simulation.timestep_s * 1e3:g} ms, seed {s.seed}")
+    sim = s.simulation
+    drive = ("joint motion imposed" if sim.joint_drive == "imposed" else
+             f"joint servos kp x {sim.servo_stiffness_scale:g}, commands {s.controller.servo_command}")
+    t.add_row("simulation", f"timestep {sim.timestep_s * 1e3:g} ms, {drive}, seed {s.seed}")
     t.add_row("hash", scenario_hash(s)[:16])
     return t
 

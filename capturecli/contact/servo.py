@@ -8,8 +8,10 @@ palm wrenches (eq 12-13) forward: torque = kp (q_c - q) + kv (qdot_c - qdot) + t
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
+from capturecli.contact.joint_drive import PeriodInputs
 from capturecli.robot.scene import MjScene
 from capturecli.spatial import Array
 
@@ -42,3 +44,43 @@ def servo_commands_held(q_c: Array, v: Array, tau: Array, kp: Array, kv: Array) 
     the same q_c + period v + (kv v + tau) / kp as `servo_commands`; the torque jumps by kv dv + dtau at
     each control instant instead of ramping."""
     return q_c + (kv * v + tau) / kp, v.copy(), np.zeros_like(v)
+
+
+class ServoDrive:
+    """The UR5-like drive (`simulation.joint_drive: servo`): each period's command reaches the joint servos
+    ramped (servo_commands) or held (servo_commands_held); ctrl moves by its increment at every physics step."""
+
+    def __init__(self, scene: MjScene, data: mujoco.MjData, period_s: float, n_sub: int) -> None:
+        act, act_adr = scene.robot_actuators, scene.model.actuator_actadr[scene.robot_actuators]
+        if not (np.array_equal(act, act[0] + np.arange(12)) and np.array_equal(act_adr, act_adr[0] + np.arange(12))):
+            raise RuntimeError("the robot's 12 servos must be consecutive actuators")  # pragma: no cover
+        self._act, self._ctrl = data.act[act_adr[0]:act_adr[0] + 12], data.ctrl[act[0]:act[0] + 12]
+        self.kp, self.kv = servo_gains(scene)
+        self.period_s, self.n_sub = period_s, n_sub
+        self._v_prev, self._tau_prev = np.zeros(12), np.zeros(12)
+        self._c, self._dc = np.zeros(12), np.zeros(12)
+
+    def reset(self, q_rad: Array, qd_rad_s: Array) -> None:
+        """The drive at the run's start: set-points on q, the previous command qd without torque."""
+        self._act[:] = q_rad
+        self._v_prev, self._tau_prev = np.array(qd_rad_s, dtype=float), np.zeros(12)
+
+    def command(self, q_c: Array, qd_c: Array, tau_ff: Array, held: bool) -> PeriodInputs:
+        """Start a period commanding q_c, qd_c and the torque feedforward tau_ff (held or ramped)."""
+        if held:
+            inputs = PeriodInputs(*servo_commands_held(q_c, qd_c, tau_ff, self.kp, self.kv))
+        else:
+            inputs = PeriodInputs(*servo_commands(q_c, self._v_prev, qd_c, self._tau_prev, tau_ff, self.kp, self.kv,
+                                                  self.period_s, self.n_sub))
+        self._v_prev, self._tau_prev = qd_c, tau_ff
+        self.start(inputs)
+        return inputs
+
+    def start(self, inputs: PeriodInputs) -> None:
+        """Start a period from its inputs (as logged)."""
+        self._act[:] = inputs.act0
+        self._c, self._dc = inputs.ctrl0.copy(), inputs.dctrl
+
+    def before_step(self) -> None:
+        self._ctrl[:] = self._c
+        self._c += self._dc

@@ -33,10 +33,10 @@ from capturecli.closedloop.retarget import Retargeter, constant_velocity_predict
 from capturecli.contact.box_motion import BoxState, SensedBoxMotion, estimated_box_state, riding_box_states
 from capturecli.contact.collisions import robot_collisions, unwanted_contact_table
 from capturecli.contact.controller import CoordinatedController
+from capturecli.contact.joint_drive import PeriodInputs, drive_spec_edit, joint_drive
 from capturecli.contact.monitor import UNSTABLE_SPEED, Event, MonitorInput, detect_events
 from capturecli.contact.references import Grasp, Phase, ReferenceTrack, build_references, grasp_from_posture
 from capturecli.contact.sensing import ContactWrenches, PlatformLoad, palm_payload, palm_wrench_from_sensor
-from capturecli.contact.servo import servo_commands, servo_commands_held, servo_gains
 from capturecli.errors import BadInput
 from capturecli.estimation.kalman import ObjectEstimate
 from capturecli.estimation.sensors import WristFtNoise
@@ -181,7 +181,7 @@ def simulate_capture(
     world = run_world(s, seed, trial)
     truth = world.scenario
     arm_model = load_dual_arm(s.robot)
-    scene = build_scene(truth, edit_spec=edit_spec, object_com_m=world.com_offset_m)
+    scene = build_scene(truth, edit_spec=drive_spec_edit(s, edit_spec), object_com_m=world.com_offset_m)
     m, d = scene.model, scene.new_data()
     rows = plan_rows(plan, t_grid[k_ref <= 0])  # pre-contact instants and T
     retargeting = _retargeting(s, arm_model, plan)
@@ -203,10 +203,9 @@ def simulate_capture(
     set_env(scene, d, truth, float(t_grid[0]))
     set_robot(scene, d, cmd0.q_rad[0], cmd0.qd_rad_s[0])
     d.time = float(t_grid[0])
-    kp, kv = servo_gains(scene)
-    act, act_adr = scene.robot_actuators, m.actuator_actadr[scene.robot_actuators]
+    drive = joint_drive(s, scene, d, n_sub)
+    drive.reset(cmd0.q_rad[0], cmd0.qd_rad_s[0])
     qadr = scene.robot_qpos
-    d.act[act_adr] = cmd0.q_rad[0]
     mujoco.mj_forward(m, d)
     payload = {a: palm_payload(scene, a) for a in ARMS}
     gravity_w = m.opt.gravity.copy()
@@ -228,7 +227,6 @@ def simulate_capture(
     qpos, qvel = np.full((n, m.nq), np.nan), np.full((n, m.nv), np.nan)
     q_cmd, qd_cmd, setpoint = np.full((n, 12), np.nan), np.full((n, 12), np.nan), np.full((n, 12), np.nan)
     ctrl0, dctrl = np.full((n, 12), np.nan), np.full((n, 12), np.nan)
-    v_prev, tau_prev = cmd0.qd_rad_s[0], np.zeros(12)
     W_meas = {a: np.full((n, 6), np.nan) for a in ARMS}
     W_true = {a: np.full((n, 6), np.nan) for a in ARMS}
     ctrl_rows = {name: np.full((n, 6), np.nan) for name in ("F_r", "F_rd", "dx_r", "master_error", "relative_error")}
@@ -247,11 +245,8 @@ def simulate_capture(
     wall1 = time.perf_counter()
 
     # MjData arrays are fixed buffers: hold the views once (each attribute access builds a new one).
-    d_qpos, d_qvel, d_act, d_ctrl, d_sensor, d_xmat = d.qpos, d.qvel, d.act, d.ctrl, d.sensordata, d.site_xmat
+    d_qpos, d_qvel, d_sensor, d_xmat = d.qpos, d.qvel, d.sensordata, d.site_xmat
     step = mujoco.mj_step
-    ctrl_view = d_ctrl[act[0]:act[0] + 12] if np.array_equal(act, act[0] + np.arange(12)) else None
-    if ctrl_view is None:  # pragma: no cover - the robot description writes its 12 servos in order
-        raise RuntimeError("the robot's servos must be 12 consecutive actuators")
     box_p, box_q = d_qpos[oq:oq + 3], d_qpos[oq + 3:oq + 7]
     for k in range(n):
         t = float(t_grid[k])
@@ -322,28 +317,21 @@ def simulate_capture(
         if k + 1 == n:
             break
 
-        # 3. physics over the period: the servo set-point moves at the commanded velocity (MuJoCo integrates
-        # it), the platform is placed on env(t) before every step, the pose sensor looks at its instants.
+        # 3. physics over the period: the joint drive takes the command (joint_drive.py: the servos, or the
+        # motion imposed), the platform is placed on env(t) before every step, the pose sensor looks at its
+        # instants.
         p0 = time.perf_counter()
         for name, (po, quat) in obstacles.items():
             d.mocap_pos[scene.obstacle_mocap[name]], d.mocap_quat[scene.obstacle_mocap[name]] = po[k], quat[k]
-        if kr < 0 or hold:
-            setpoint[k], ctrl0[k], dctrl[k] = servo_commands_held(q_c, qd_c, tau_ff, kp, kv)
-        else:
-            setpoint[k], ctrl0[k], dctrl[k] = servo_commands(q_c, v_prev, qd_c, tau_prev, tau_ff, kp, kv, period,
-                                                             n_sub)
-        v_prev, tau_prev = qd_c, tau_ff
-        d_act[act_adr] = setpoint[k]
-        c_j, dc = ctrl0[k].copy(), dctrl[k]
+        setpoint[k], ctrl0[k], dctrl[k] = drive.command(q_c, qd_c, tau_ff, held=kr < 0 or hold)
         for j in range(n_sub):
             platform.place(d, i_step)
-            ctrl_view[:] = c_j
+            drive.before_step()
             step(m, d)
             i_step += 1
             if tracking is not None:
                 tracking.on_physics_step(step0 + i_step, step0 * h + i_step * h, box_p, box_q)
             sensor_buf[j] = d_sensor
-            c_j += dc
         wall_phys += time.perf_counter() - p0
         for a in ARMS:
             f = sensor_buf[:, f_adr[a]:f_adr[a] + 3] + payload[a].mass_kg * (R_ft[a].T @ gravity_w)
@@ -401,7 +389,7 @@ def replay_physics(s: Scenario, plan: PrecontactPlan, log: SimulationLog,
     logging; the same world): the baseline cost of the physics. With the same inputs MuJoCo reproduces the
     run exactly (the object sensor only reads the state)."""
     world = log.world if log.world is not None else run_world(s, s.seed, 0)
-    scene = build_scene(world.scenario, edit_spec=edit_spec, object_com_m=world.com_offset_m)
+    scene = build_scene(world.scenario, edit_spec=drive_spec_edit(s, edit_spec), object_com_m=world.com_offset_m)
     m, d = scene.model, scene.new_data()
     period = s.controller.period_s
     n_sub = int(round(period / s.simulation.timestep_s))
@@ -411,8 +399,8 @@ def replay_physics(s: Scenario, plan: PrecontactPlan, log: SimulationLog,
     set_env(scene, d, world.scenario, float(t[0]))
     set_robot(scene, d, q0, qd0)
     d.time = float(t[0])
-    act, act_adr = scene.robot_actuators, m.actuator_actadr[scene.robot_actuators]
-    d.act[act_adr] = q0
+    drive = joint_drive(s, scene, d, n_sub)
+    drive.reset(q0, qd0)
     mujoco.mj_forward(m, d)
     platform = KinematicPlatform(scene, world.scenario, float(t[0]), s.simulation.timestep_s, (t.size - 1) * n_sub + 1)
     obstacles = {o.name: (o.motion.pose_at(t)[0], quat_wxyz_from_rotation(o.motion.pose_at(t)[1]))
@@ -426,16 +414,14 @@ def replay_physics(s: Scenario, plan: PrecontactPlan, log: SimulationLog,
             break
         for name, (po, quat) in obstacles.items():
             d.mocap_pos[scene.obstacle_mocap[name]], d.mocap_quat[scene.obstacle_mocap[name]] = po[k], quat[k]
-        d.act[act_adr] = log.servo_setpoint_rad[k]
-        c_j = log.servo_ctrl0[k].copy()
+        drive.start(PeriodInputs(log.servo_setpoint_rad[k], log.servo_ctrl0[k], log.servo_dctrl[k]))
         for _ in range(n_sub):
             platform.place(d, i_step)
-            d.ctrl[act] = c_j
+            drive.before_step()
             w0 = time.perf_counter()
             mujoco.mj_step(m, d)
             wall += time.perf_counter() - w0
             i_step += 1
-            c_j += log.servo_dctrl[k]
     return Replay(qpos, wall)
 
 

@@ -103,6 +103,17 @@ class SimulationConfig(Model):
     """MuJoCo physics settings and the thresholds of failure detection."""
 
     timestep_s: PositiveFloat = 0.001
+    joint_drive: Literal["servo", "imposed"] = Field(
+        default="servo",
+        description="how the arm joints move: 'servo' through the UR5-like joint servos (compliant arms, "
+        "controller.servo_command applies); 'imposed' placed on the commanded motion before every physics step "
+        "(rigid arms, as a MATLAB + ADAMS co-simulation imposing the joint motions; contact/joint_drive.py)",
+    )
+    servo_stiffness_scale: Annotated[float, Field(gt=0.0, le=1000.0)] = Field(
+        default=1.0,
+        description="the joint servos' stiffness kp times this (their damping ratio kept): 1 is the UR5-like "
+        "drive (a 9 Hz first mode of the arms holding the box); the co-simulation scenario uses 10",
+    )
     contact_force_n: PositiveFloat = Field(
         default=2.0, description="a palm touches the box when its normal force exceeds this (N)"
     )
