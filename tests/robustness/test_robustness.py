@@ -4,6 +4,7 @@ the rate and refuses a scenario with nothing to draw."""
 from __future__ import annotations
 
 import json
+
 import pandas as pd
 import pytest
 import yaml

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from capturecli.errors import BadInput
-from capturecli.scenario import Scenario, planning_hash, scenario_hash, scenario_from_text
+from capturecli.scenario import Scenario, planning_hash, scenario_from_text, scenario_hash
 from capturecli.scenario.env import object_pose_riding
 from capturecli.scenario.world import sample_world, true_world, varied_names, world_rng
 from tests.helpers import with_sections
