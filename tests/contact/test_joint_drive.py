@@ -57,11 +57,15 @@ def test_imposed_motion_puts_the_joints_on_the_commanded_motion(default_scenario
 
 
 def test_the_cosim_scenario_drives_the_joints_ten_times_as_stiffly(default_scenario, cosim) -> None:
-    """paper_va_5kg_cosim: held commands, no naive impulse, a 10 ms period, and in the compiled MuJoCo model
-    servos ten times as stiff, kv by sqrt(10) (the damping ratio kept); the default scenario is untouched."""
+    """paper_va_5kg_cosim: held commands, no naive impulse, a 10 ms period, the load-transfer loop scaled, and
+    in the compiled MuJoCo model servos ten times as stiff, kv by sqrt(10) (the damping ratio kept); the
+    default scenario's scene is untouched."""
     assert (cosim.controller.servo_command, cosim.postcontact.naive_impulse) == ("hold", "none")
     assert (cosim.controller.period_s, cosim.simulation.joint_drive) == (0.01, "servo")
     assert drive_spec_edit(default_scenario, None) is None
+    # the load-transfer admittance scaled with the arms' stiffness (its gain per period kept)
+    for name in ("load_transfer_mass_kg", "load_transfer_damping_n_s_m"):
+        assert getattr(cosim.controller, name) == 10.0 * getattr(default_scenario.controller, name)
     kp1, kv1 = servo_gains(build_scene(default_scenario))
     kp10, kv10 = servo_gains(build_scene(cosim, edit_spec=drive_spec_edit(cosim, None)))
     np.testing.assert_allclose(kp10, 10.0 * kp1)
