@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +17,7 @@ from capturecli.artifacts.postcontact_trajectory import read_postcontact_traject
 from capturecli.artifacts.precontact_plan import read_precontact_plan
 from capturecli.jsonio import to_jsonable
 from capturecli.postcontact.table import PAPER_VB, MethodOutcome, Row, vb_findings
-from capturecli.replay.paper import Optimisation, PaperRun
+from capturecli.replay.paper import FIG6_SETTINGS, Optimisation, PaperRun
 from capturecli.replay.plotting import case_label, force_limit_n, state_limit_m
 
 # What section V of the paper reports (Yan et al., IROS 2018); the reproduced values come from artifacts.
@@ -43,11 +44,84 @@ def _rel(run: PaperRun, p: Path | None) -> str:
 
 
 def _stage_table(run: PaperRun) -> list[str]:
-    lines = ["| method | stage | status | time (s) | artifact | message |", "|---|---|---|---|---|---|"]
-    for method, outcomes in run.va.items():
+    lines = ["| run | stage | status | time (s) | artifact | message |", "|---|---|---|---|---|---|"]
+    for name, outcomes in run.va.items():
         for o in outcomes:
-            lines.append(f"| {method} | {o.stage} | {o.status} | {o.time_s:.2f} | {_rel(run, o.artifact)} | "
+            lines.append(f"| {name} | {o.stage} | {o.status} | {o.time_s:.2f} | {_rel(run, o.artifact)} | "
                          f"{o.message.splitlines()[0] if o.message else ''} |")
+    return lines
+
+
+def _spread(x: list[float], fmt: str = ".1f", unit: str = "") -> str:
+    """median (min-max) of x."""
+    if not x:
+        return "-"
+    u = f" {unit}" if unit else ""
+    if len(x) == 1:
+        return f"{format(x[0], fmt)}{u}"
+    return f"{format(float(np.median(x)), fmt)}{u} ({format(min(x), fmt)}-{format(max(x), fmt)})"
+
+
+def fig6_ratios(records: list[dict[str, Any]]) -> dict[str, dict[str, list[float]]]:
+    """Per setting, over its runs (paired by run index: the same plan offset for both methods): the peaks,
+    the desired squeeze, naive peak / desired squeeze and naive peak / optimised peak, and whether each
+    capture succeeded (lists, run order)."""
+    out: dict[str, dict[str, list[float]]] = {}
+    for setting in dict.fromkeys(r["setting"] for r in records):
+        by = {(r["method"], r["run"]): r for r in records if r["setting"] == setting}
+        runs = sorted(i for m, i in by if m == "naive" and ("optimal", i) in by)
+        naive = [by[("naive", i)]["peak_palm_force_n"] for i in runs]
+        opt = [by[("optimal", i)]["peak_palm_force_n"] for i in runs]
+        desired = [by[("naive", i)]["relative_force_target_n"] for i in runs]
+        out[setting] = {"naive_peak_n": naive, "optimal_peak_n": opt, "desired_squeeze_n": desired,
+                        "naive_over_desired": [n / d for n, d in zip(naive, desired, strict=True)],
+                        "naive_over_optimal": [n / o for n, o in zip(naive, opt, strict=True)],
+                        "success_optimal": [float(by[("optimal", i)]["success"]) for i in runs],
+                        "success_naive": [float(by[("naive", i)]["success"]) for i in runs]}
+    return out
+
+
+def _fig6_section(run: PaperRun) -> list[str]:
+    """Fig 6 both ways: the naive and optimised peaks with their spread, the two ratios beside the paper's."""
+    path = run.spread_path
+    if not path.is_file():
+        return []
+    spread = json.loads(path.read_text())
+    table = fig6_ratios(spread["records"])
+    n = spread["runs_per_setting_and_method"]
+    lines = ["### Fig 6 both ways: the naive peak", "",
+             f"Each setting's two capture runs (above) and {n - 1} more per method with the whole pre-contact plan "
+             f"moved by a seeded uniform offset of at most {spread['plan_offset_rad']:g} rad per joint (the same "
+             "offsets for both methods: the ratios are per run). Median (range) over the runs, from "
+             f"`{path.name}` (run 0: the sim.mcap summaries).", "",
+             "| setting | scenario | runs | naive peak | optimised peak | desired squeeze | naive / desired | "
+             "naive / optimised | captures succeeded (optimised, naive) | unmet criteria |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for setting, t in table.items():
+        unmet = Counter(f"{r['method']}: {r['failure_kind']}" for r in spread["records"]
+                        if r["setting"] == setting and not r["success"])
+        lines.append(
+            f"| {setting} | {FIG6_SETTINGS[setting][0]} | {len(t['naive_peak_n'])} | "
+            f"{_spread(t['naive_peak_n'], unit='N')} | {_spread(t['optimal_peak_n'], unit='N')} | "
+            f"{_spread(t['desired_squeeze_n'], unit='N')} | {_spread(t['naive_over_desired'], '.2f')}x | "
+            f"{_spread(t['naive_over_optimal'], '.2f')}x | {int(sum(t['success_optimal']))}/"
+            f"{len(t['success_optimal'])}, {int(sum(t['success_naive']))}/{len(t['success_naive'])} | "
+            + (", ".join(f"{k} ({c})" for k, c in sorted(unmet.items())) or "-") + " |")
+    lines.append(f"| paper (MATLAB + ADAMS co-simulation, Valkyrie) | - | - | {PAPER_NAIVE_PEAK_N:g} N | not stated "
+                 f"(\"no large force\") | {PAPER_DESIRED_FORCE_N:g} N | "
+                 f"{PAPER_NAIVE_PEAK_N / PAPER_DESIRED_FORCE_N:.2f}x | not stated | - | - |")
+    lines += ["", "The paper's 2.2x is its naive peak against the *desired* squeeze (\"144N, which is more than twice "
+              "the desired value 65N\"); it gives no optimised peak. The UR5-like setting is the project's default "
+              "(compliant servos, ramped commands, the naive plan's impulse fed forward over one 10 ms period); the "
+              "co-simulation setting drives the joints ten times as stiffly with held commands and feeds no "
+              "impulse forward (docs/contact.md, \"Fig 6 as the paper ran it\"). The paper states a 10 ms control "
+              "period only for its UR5 hardware experiment, none for its co-simulation. A capture's success is "
+              "`simulate-contact`'s (docs/closedloop.md): a naive run fails it when its spike puts the squeeze "
+              "more than 20 % off its target after the switch, the spike measured here.", "",
+              "![Fig 6a, co-simulation](figures/cosim/fig6a_box_trajectory.png)", "",
+              "*Fig 6a in the co-simulation setting.*", "",
+              "![Fig 6b, co-simulation](figures/cosim/fig6b_relative_force.png)", "",
+              "*Fig 6b in the co-simulation setting.*", ""]
     return lines
 
 
@@ -71,6 +145,7 @@ def _va_section(run: PaperRun) -> list[str]:
     recheck = pre.get("recheck", {})
     ratio = (sn.get("peak_palm_force_n", math.nan) / so["peak_palm_force_n"]) if so and sn else math.nan
     over_desired = (sn.get("peak_palm_force_n", math.nan) / sn["relative_force_target_n"]) if sn else math.nan
+    impulse_s = post["naive"].get("impulse_duration_s")
     track = so.get("max_box_tracking_error_post_mm")
     rows = [
         ("pre-contact: both palms at their pre-contact posture at 10 s, no collision", "yes (Fig 5)",
@@ -101,8 +176,8 @@ def _va_section(run: PaperRun) -> list[str]:
          f"{over_desired:.2f}x", "peak_palm_force_n / relative_force_target_n"),
         ("naive peak / optimised peak (simulated)", "> 2x", "-", f"{ratio:.2f}x", "peak_palm_force_n"),
         ("peak force of the planned trajectory", "-", _n(post["optimal"].get("peak_force_n"), ".1f", "N"),
-         f"{_n(post['naive'].get('peak_force_n'), '.1f', 'N')} (impulse over "
-         f"{_n(post['naive'].get('impulse_duration_s', math.nan) * 1e3, 'g', 'ms')}); "
+         f"{_n(post['naive'].get('peak_force_n'), '.1f', 'N')} ("
+         + (f"impulse over {_n(impulse_s * 1e3, 'g', 'ms')}" if impulse_s is not None else "no impulse") + "); "
          f"{_n(fine.get('peak_force_n'), '.1f', 'N')} over "
          f"{_n(fine.get('impulse_duration_s', math.nan) * 1e3, 'g', 'ms')}",
          "post.mcap: peak_force_n; va_naive_2p5ms/post.mcap"),
@@ -114,8 +189,10 @@ def _va_section(run: PaperRun) -> list[str]:
          "final_box_position_error_mm, held_at_end"),
     ]
     lines = ["## V-A: a 5 kg box on a platform at 0.04 m/s, lifted 0.2 m (Table I)", "",
-             "Both runs are `capture run` on `scenarios/paper_va_5kg.yaml` (same plan, same seed), with the "
-             "optimised and with the naive post-contact trajectory.", ""]
+             "Each run is `capture run` (same plan and seed for both methods), with the optimised and with the "
+             "naive post-contact trajectory: on `scenarios/paper_va_5kg.yaml` (UR5-like servos; the table below) "
+             "and on `scenarios/paper_va_5kg_cosim.yaml` (the model of the paper's co-simulation; Fig 6 both "
+             "ways, further down).", ""]
     lines += _stage_table(run)
     lines += ["", "| quantity | paper | here, optimised | here, naive | from (artifact summary) |",
               "|---|---|---|---|---|"]
@@ -125,14 +202,13 @@ def _va_section(run: PaperRun) -> list[str]:
         verdict.append(f"- tracking error: {track:.2f} mm here vs {PAPER_TRACKING_ERROR_MM} mm in the paper: "
                        f"{'reproduced (smaller)' if track <= PAPER_TRACKING_ERROR_MM else 'NOT reproduced (larger)'}.")
     if not math.isnan(ratio):
-        verdict.append(f"- naive vs optimised peak force: {ratio:.2f}x here; the paper's 144 N is "
-                       f"{PAPER_NAIVE_PEAK_N / PAPER_DESIRED_FORCE_N:.2f}x its desired 65 N "
-                       f"({over_desired:.2f}x here): "
-                       f"{'reproduced' if over_desired >= 2.0 else 'the naive spike is smaller here'}. The naive "
-                       "reference stops the box's momentum at once; the force this takes is set by how stiffly the "
-                       "arms stop it (servo gains, command interpolation) and, in a plan, by the step that spreads "
-                       "the impulse: the planned naive peak over a 2.5 ms step is in the row above "
-                       "(docs/contact.md, docs/postcontact.md).")
+        verdict.append(f"- naive peak with UR5-like servos: {over_desired:.2f}x the desired squeeze (the paper's "
+                       f"measure: {PAPER_NAIVE_PEAK_N / PAPER_DESIRED_FORCE_N:.2f}x) and {ratio:.2f}x the optimised "
+                       "peak. The naive reference stops the box's 0.2 N s of momentum at the switch; the force that "
+                       "takes is set by how stiffly the joints are driven and by what the naive plan feeds forward "
+                       "(its impulse over one control period), not by the period alone: Fig 6 both ways below, "
+                       "docs/contact.md (\"The naive peak\"). The planned peak over a 2.5 ms step (row above) is the "
+                       "plan's arithmetic, 0.2 N s / 2.5 ms, not a model of the paper's run.")
     lines += ["", *verdict, "", "![Fig 5](figures/fig5_capture.png)", "",
               "*Fig 5: the simulated capture at its key instants (optimised post-contact trajectory).*", "",
               "![Fig 6a](figures/fig6a_box_trajectory.png)", "",
@@ -140,7 +216,7 @@ def _va_section(run: PaperRun) -> list[str]:
               "![Fig 6b](figures/fig6b_relative_force.png)", "",
               "*Fig 6b: the relative force in the capturing direction, desired vs actual, with the phases; the peak "
               "palm force; the box's tracking error. Right: the switch to post-contact.*", ""]
-    return lines
+    return lines + _fig6_section(run)
 
 
 def _outcome(o: Optimisation) -> tuple[MethodOutcome, dict[str, Any]]:
@@ -213,7 +289,10 @@ def write_report(run: PaperRun) -> Path:
     lines += ["## Files", ""] + [f"- `{_rel(run, f.path)}`: {f.caption}" for f in run.figures]
     path = run.out / "report.md"
     path.write_text("\n".join(lines) + "\n")
-    numbers = {"va": {m: _summary(run.va_dir(m) / "sim.mcap") for m in run.va},
+    numbers = {"va": {m: _summary(run.va_dir(m) / "sim.mcap") for m in ("optimal", "naive")},
+               "va_cosim": {m: _summary(run.va_dir(m, "va_cosim") / "sim.mcap") for m in ("optimal", "naive")},
+               "fig6": (fig6_ratios(json.loads(run.spread_path.read_text())["records"])
+                        if run.spread_path.is_file() else {}),
                "fig7": {f"{o.scenario.name}:{o.method}": _summary(o.artifact) for o in run.fig7},
                "fig8": {o.scenario.name: _summary(o.artifact) for o in run.fig8},
                "naive_2p5ms": _summary(run.naive_fine.artifact if run.naive_fine else None)}

@@ -1,6 +1,6 @@
 """One reduced `capture paper` run per test session: real artifacts of every kind (V-A end to end with the
-optimised and the naive trajectory, Fig 7/8 optimisations incl. an infeasible case), their figures and report;
-plus scene timelines. The replay, figure, report and layout tests all read these."""
+optimised and the naive trajectory in both Fig 6 settings, Fig 7/8 optimisations incl. an infeasible case), their
+figures and report; plus scene timelines. The replay, figure, report and layout tests all read these."""
 
 from __future__ import annotations
 
@@ -14,12 +14,13 @@ from capturecli.timeline import write_scene_timeline
 from tests.helpers import DEFAULT_SCENARIO, SCENARIOS
 
 FIG8_SUBSET = ("paper_fig8_f10_s1", "paper_fig8_f20_s1", "paper_fig8_f30_s1")
+FIG6_RUNS = 2  # the capture runs and one perturbed run per setting and method (`make paper` runs 5)
 
 
 @pytest.fixture(scope="session")
 def paper_run(tmp_path_factory: pytest.TempPathFactory) -> PaperRun:
     out = tmp_path_factory.mktemp("paper")
-    return reproduce_paper(out, SCENARIOS, fig7=("paper_va_5kg",), fig8=FIG8_SUBSET)
+    return reproduce_paper(out, SCENARIOS, fig7=("paper_va_5kg",), fig8=FIG8_SUBSET, fig6_runs=FIG6_RUNS)
 
 
 @pytest.fixture(scope="session")

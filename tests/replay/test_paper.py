@@ -5,8 +5,15 @@ from __future__ import annotations
 import json
 import re
 
+import numpy as np
+
 from capturecli.artifacts import open_artifact
-from capturecli.replay.report import PAPER_NAIVE_PEAK_N, PAPER_TRACKING_ERROR_MM, PAPER_VB_PEAK_N
+from capturecli.replay.report import (
+    PAPER_DESIRED_FORCE_N,
+    PAPER_NAIVE_PEAK_N,
+    PAPER_TRACKING_ERROR_MM,
+    PAPER_VB_PEAK_N,
+)
 
 
 def test_the_report_quotes_the_simulations(paper_run, va) -> None:
@@ -51,7 +58,7 @@ def test_the_report_quotes_the_optimisations_and_the_vb_findings(paper_run) -> N
 def test_every_figure_the_report_links_exists(paper_run) -> None:
     text = (paper_run.out / "report.md").read_text()
     links = re.findall(r"!\[[^]]*\]\(([^)]+)\)", text)
-    assert len(links) == 9
+    assert len(links) == 11  # Fig 5-8, and Fig 6a/b of the co-simulation setting
     for link in links:
         assert (paper_run.out / link).is_file(), link
 
@@ -60,11 +67,53 @@ def test_the_run_directory_holds_scenarios_artifacts_and_numbers(paper_run) -> N
     out = paper_run.out
     assert (out / "scenarios" / "paper_va_5kg.yaml").is_file()
     assert (out / "scenarios" / "paper_va_5kg_naive_2p5ms.yaml").is_file()
-    for method in ("optimal", "naive"):
-        assert [o.status for o in paper_run.va[method]] == ["ok"] * 4
-        for name in ("post.mcap", "pre.mcap", "sim.mcap", "capture.rrd", "pipeline.json"):
-            assert (out / f"va_{method}" / name).is_file()
+    assert (out / "scenarios" / "paper_va_5kg_cosim.yaml").is_file()
+    for prefix in ("va", "va_cosim"):
+        for method in ("optimal", "naive"):
+            outcomes = paper_run.va[f"{prefix}_{method}"]
+            # a capture that misses its criteria (the naive spike can put the squeeze > 20 % off) is a result:
+            # exit 1 with its log kept
+            sim = outcomes[2]
+            assert sim.stage == "simulate-contact" and (sim.status, sim.exit_code) in (("ok", 0), ("failed", 1))
+            assert [o.status for o in outcomes[:2] + outcomes[3:]] == ["ok"] * 3
+            for name in ("post.mcap", "pre.mcap", "sim.mcap", "capture.rrd", "pipeline.json"):
+                assert (out / f"{prefix}_{method}" / name).is_file()
     numbers = json.loads((out / "numbers.json").read_text())
     assert numbers["va"]["optimal"]["max_box_tracking_error_post_mm"] == open_artifact(
         out / "va_optimal" / "sim.mcap").summary["max_box_tracking_error_post_mm"]
     assert {o.status for o in paper_run.fig8} == {"solved", "infeasible"}
+
+
+def test_fig6_both_ways_reports_both_ratios_from_the_runs(paper_run) -> None:
+    """For each setting the report's naive / desired and naive / optimised ratios (median and range over the
+    runs, paired by run) are the ones the runs' own figures give: run 0 from the capture run's sim.mcap
+    summary, the perturbed runs (real simulations with the plan moved by a seeded offset) from
+    fig6_spread.json; and the paper's 144 / 65 N beside them."""
+    text = (paper_run.out / "report.md").read_text()
+    spread = json.loads(paper_run.spread_path.read_text())
+    records = spread["records"]
+    for prefix, setting in (("va", "UR5-like servos"), ("va_cosim", "co-simulation")):
+        runs = {(r["method"], r["run"]): r for r in records if r["setting"] == setting}
+        assert {i for _, i in runs} == set(range(spread["runs_per_setting_and_method"]))
+        for method in ("optimal", "naive"):
+            sim = open_artifact(paper_run.va_dir(method, prefix) / "sim.mcap").summary
+            assert runs[(method, 0)]["peak_palm_force_n"] == sim["peak_palm_force_n"]
+            assert runs[(method, 0)]["plan_offset_rad"] == [0.0] * 12
+            for i in range(1, spread["runs_per_setting_and_method"]):
+                offset = np.array(runs[(method, i)]["plan_offset_rad"])
+                assert 0.0 < np.abs(offset).max() <= spread["plan_offset_rad"]
+                assert offset.tolist() == runs[("optimal", i)]["plan_offset_rad"]  # paired
+        idx = sorted(i for m, i in runs if m == "naive")
+        naive = [runs[("naive", i)]["peak_palm_force_n"] for i in idx]
+        opt = [runs[("optimal", i)]["peak_palm_force_n"] for i in idx]
+        desired = [runs[("naive", i)]["relative_force_target_n"] for i in idx]
+
+        def spread_of(x: list[float]) -> str:
+            return f"{np.median(x):.2f} ({min(x):.2f}-{max(x):.2f})x"
+
+        row = next(line for line in text.splitlines() if line.startswith(f"| {setting} |"))
+        assert spread_of([a / b for a, b in zip(naive, desired, strict=True)]) in row
+        assert spread_of([a / b for a, b in zip(naive, opt, strict=True)]) in row
+        assert f"{np.median(naive):.1f} N ({min(naive):.1f}-{max(naive):.1f})" in row
+    paper = next(line for line in text.splitlines() if line.startswith("| paper (MATLAB + ADAMS"))
+    assert f"{PAPER_NAIVE_PEAK_N / PAPER_DESIRED_FORCE_N:.2f}x" in paper and "144 N" in paper
