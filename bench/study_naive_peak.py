@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -52,10 +53,10 @@ from capturecli.artifacts.postcontact_trajectory import (  # noqa: E402
 from capturecli.artifacts.precontact_plan import PrecontactPlan, read_precontact_plan  # noqa: E402
 from capturecli.contact.metrics import CaptureMetrics, capture_metrics  # noqa: E402
 from capturecli.contact.simulate import simulate_capture  # noqa: E402
-from capturecli.contact.stage import goal_in_world  # noqa: E402
 from capturecli.robot.mjcf import SERVO_KP  # noqa: E402
 from capturecli.robot.scene import MjScene, build_scene  # noqa: E402
 from capturecli.scenario import Scenario, load_scenario  # noqa: E402
+from capturecli.yamlio import to_yaml  # noqa: E402
 
 EditSpec = Callable[[mujoco.MjSpec], None]
 
@@ -97,14 +98,33 @@ def with_impedance(s: Scenario, mass_scale: float = 1.0, damping_scale: float = 
     return with_controller(s, impedance=imp.model_copy(update={"mass": mass, "damping": damping}))
 
 
+def with_section(s: Scenario, section: str, **update: object) -> Scenario:
+    return s.model_copy(update={section: getattr(s, section).model_copy(update=update)})
+
+
+def cosim_like(s: Scenario, scale: float) -> Scenario:
+    """The co-simulation setting (scenarios/paper_va_5kg_cosim.yaml) on `s` with servos `scale` times as stiff:
+    held commands, no naive impulse, the load-transfer admittance's mass and damping times `scale` (its gain
+    per period kept against the stiffer arms)."""
+    c = s.controller
+    held = with_controller(s, servo_command="hold", load_transfer_mass_kg=c.load_transfer_mass_kg * scale,
+                           load_transfer_damping_n_s_m=c.load_transfer_damping_n_s_m * scale)
+    return with_section(with_section(held, "postcontact", naive_impulse="none"), "simulation",
+                        servo_stiffness_scale=scale)
+
+
 class Variant(NamedTuple):
     name: str
     scenario: Scenario
     edit_spec: EditSpec | None = None
+    trajectories_of: Scenario | None = None  # the post-contact artifacts of this scenario (default: its own)
 
 
 def variants(s: Scenario) -> list[Variant]:
     held = with_controller(s, servo_command="hold")
+    no_impulse = with_section(s, "postcontact", naive_impulse="none")
+    held_none = with_controller(no_impulse, servo_command="hold")
+    fast = with_controller(s, period_s=0.002)
     return [
         Variant("default: ramped commands, load-transfer force loop", s),
         Variant("load transfer by feedforward only (before)",
@@ -124,7 +144,26 @@ def variants(s: Scenario) -> list[Variant]:
         Variant("held, kp x 5, palm solref 0.005 s", held, both(servo_stiffness(5.0), palm_contact_solref(0.005))),
         Variant("period 8 ms (125 Hz, UR CB3)", with_controller(s, period_s=0.008)),
         Variant("period 5 ms (200 Hz)", with_controller(s, period_s=0.005)),
-        Variant("period 2 ms (500 Hz, UR e-Series)", with_controller(s, period_s=0.002)),
+        Variant("period 2 ms (500 Hz, UR e-Series)", fast),
+        # issue 17: the naive impulse, the period and the drive apart
+        Variant("naive without impulse (postcontact.naive_impulse: none)", no_impulse),
+        Variant("period 2 ms, naive impulse still over 10 ms", fast, trajectories_of=s),
+        Variant("period 2 ms, naive without impulse", with_section(fast, "postcontact", naive_impulse="none")),
+        Variant("period 1 ms, naive impulse over 1 ms", with_controller(s, period_s=0.001)),
+        Variant("period 1 ms, naive without impulse",
+                with_controller(no_impulse, period_s=0.001)),
+        Variant("held, servos kp x 5, no impulse", held_none, servo_stiffness(5.0)),
+        Variant("held, servos kp x 10, no impulse", held_none, servo_stiffness(10.0)),
+        Variant("held, servos kp x 20, no impulse", held_none, servo_stiffness(20.0)),
+        # the co-simulation setting (scenarios/paper_va_5kg_cosim.yaml) and its neighbours: the load-transfer
+        # admittance scaled with the servos, as the scenario does
+        Variant("co-simulation (paper_va_5kg_cosim): held, kp x 10, no impulse", cosim_like(s, 10.0)),
+        Variant("co-simulation at kp x 5", cosim_like(s, 5.0)),
+        Variant("co-simulation at kp x 20", cosim_like(s, 20.0)),
+        Variant("co-simulation, impedance M_d, B_d x 5 (50 kg, 10000 N s/m)",
+                with_impedance(cosim_like(s, 10.0), 5.0, 5.0)),
+        Variant("joint motion imposed (rigid arms), no impulse",
+                with_section(no_impulse, "simulation", joint_drive="imposed")),
     ]
 
 
@@ -155,7 +194,7 @@ def run_setting(v: Variant, plan: PrecontactPlan, posts: dict[str, PostcontactTr
             else:
                 after = log.t_s >= v.scenario.phases.contact_end_s
                 squeeze.append(float(np.nanmax(np.abs(log.F_r[after, 2]))))
-            out[method].append(capture_metrics(v.scenario, log, goal_in_world(v.scenario, post)))
+            out[method].append(capture_metrics(v.scenario, log))
     return Row(v.name, out["optimal"], out["naive"], float(np.median(rtf)), squeeze)
 
 
@@ -193,6 +232,7 @@ def main() -> None:
     ap.add_argument("--post", help="optimal postcontact-trajectory artifact (default: optimise)")
     ap.add_argument("--naive", help="naive postcontact-trajectory artifact (default: optimise --method naive)")
     ap.add_argument("--samples", type=int, default=3, help="runs per setting, the plan moved by 1e-9 rad each")
+    ap.add_argument("--settings", default="", help="run only the settings whose name matches this regular expression")
     args = ap.parse_args()
     from capturecli.postcontact.stage import optimise_postcontact
 
@@ -205,30 +245,43 @@ def main() -> None:
         cmd = [sys.executable, "-m", "capturecli", "plan-precontact", args.scenario, "-o", pre]
         if subprocess.run(cmd, capture_output=True).returncode != 0:
             sys.exit("plan-precontact failed on the scenario")
-    plan = read_precontact_plan(pre, s)
-    trajectories: dict[float, dict[str, PostcontactTrajectory]] = {}
+    plans: dict[float, PrecontactPlan] = {s.controller.period_s: read_precontact_plan(pre, s)}
+
+    def plan_for(v: Variant) -> PrecontactPlan:
+        """The pre-contact plan sampled at the variant's control period (planned again for another period)."""
+        period = v.scenario.controller.period_s
+        if period not in plans:
+            yaml_path, out = Path(tmp.name) / f"period_{period:g}.yaml", Path(tmp.name) / f"pre_{period:g}.mcap"
+            yaml_path.write_text(to_yaml(v.scenario))
+            cmd = [sys.executable, "-m", "capturecli", "plan-precontact", str(yaml_path), "-o", str(out)]
+            if subprocess.run(cmd, capture_output=True).returncode != 0:
+                sys.exit(f"plan-precontact failed at a {period:g} s period")
+            plans[period] = read_precontact_plan(out)
+        return plans[period]
+    trajectories: dict[tuple[float, str], dict[str, PostcontactTrajectory]] = {}
 
     def posts_for(v: Variant) -> dict[str, PostcontactTrajectory]:
-        period = v.scenario.controller.period_s
-        if period not in trajectories:
-            if period == s.controller.period_s and args.post and args.naive:
-                trajectories[period] = {"optimal": read_postcontact_trajectory(args.post, s),
-                                        "naive": read_postcontact_trajectory(args.naive, s)}
+        of = v.trajectories_of or v.scenario
+        key = (of.controller.period_s, of.postcontact.naive_impulse)
+        if key not in trajectories:
+            if key == (s.controller.period_s, s.postcontact.naive_impulse) and args.post and args.naive:
+                trajectories[key] = {"optimal": read_postcontact_trajectory(args.post, s),
+                                     "naive": read_postcontact_trajectory(args.naive, s)}
             else:  # the naive impulse is spread over one control period: each period has its own artifacts
-                trajectories[period] = {m: optimise_postcontact(v.scenario, m) for m in ("optimal", "naive")}
-        return trajectories[period]
+                trajectories[key] = {m: optimise_postcontact(of, m) for m in ("optimal", "naive")}
+        return trajectories[key]
 
     load0 = os.getloadavg()
     rows: list[Row] = []
-    vs = variants(s)
+    vs = [v for v in variants(s) if re.search(args.settings, v.name)]
     with Progress(console=console, transient=True) as bar:
         task = bar.add_task("settings", total=len(vs))
         for v in vs:
-            rows.append(run_setting(v, plan, posts_for(v), args.samples))
+            rows.append(run_setting(v, plan_for(v), posts_for(v), args.samples))
             bar.advance(task)
     load1 = os.getloadavg()
 
-    base = trajectories[s.controller.period_s]
+    base = trajectories.get((s.controller.period_s, s.postcontact.naive_impulse)) or posts_for(vs[0])
     plan_peak = {m: float(p.summary.get("peak_force_n", float("nan"))) for m, p in base.items()}
     t = Table(title=f"naive vs optimised peak palm force, {s.name} (plans' own peaks: optimal "
                     f"{plan_peak['optimal']:.1f} N, naive {plan_peak['naive']:.1f} N)")
@@ -261,6 +314,7 @@ def main() -> None:
                   f"Medians and (ranges) over {args.samples} samples.")
 
     # The squeeze-axis first mode of the arms holding the box, per servo stiffness.
+    plan = plans[s.controller.period_s]
     log = simulate_capture(s, plan, base["optimal"], start_s=s.phases.precontact_end_s - 0.5,
                            end_s=s.phases.contact_end_s)
     q = log.q_rad[-1]
