@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from capturecli.contact.simulate import servo_commands, servo_commands_held
+from capturecli.contact.servo import servo_commands, servo_commands_held
 
 PERIOD, N_SUB = 0.01, 10
 H = PERIOD / N_SUB
