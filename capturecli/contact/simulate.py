@@ -9,8 +9,9 @@ controller knows only the scenario, its sensors and what it estimates. Each cont
    (closedloop/retarget.py); afterwards the coordinated controller (controller.py) rides on the box motion
    (box_motion.py): the estimate (or the scenario's prediction without an object sensor) during contact,
    the desired trajectory after it (re-anchored on the estimated box, closedloop/postcontact_replan.py);
-3. runs the physics over the period: servo inputs ramped from the previous command (servo.py), the platform
-   placed on env(t) at every physics step (robot/scene.py, KinematicPlatform), obstacles at env(t).
+3. runs the physics over the period: the joint drive takes the command (joint_drive.py: the servos' inputs
+   ramped or held, servo.py, or the motion imposed), the platform placed on env(t) at every physics step
+   (robot/scene.py, KinematicPlatform), obstacles at env(t).
 """
 
 from __future__ import annotations
@@ -57,8 +58,9 @@ class SimulationLog(SimulationRecord):
     the stage computed along the way. Rows before the end of pre-contact have NaN controller fields."""
 
     p_master_box_m: Array = field(default_factory=lambda: np.zeros((0, 3)))  # box centroid, master palm frame
-    # servo commands of each period (for replay_physics): activation at its start, ctrl at its first physics
-    # step and the increment per step
+    # the joint drive's inputs of each period (joint_drive.PeriodInputs, for replay_physics): the servos'
+    # activation at its start, ctrl at its first physics step and the increment per step (imposed motion: the
+    # commanded angles, the commanded velocity, zeros)
     servo_setpoint_rad: Array = field(default_factory=lambda: np.zeros((0, 12)))
     servo_ctrl0: Array = field(default_factory=lambda: np.zeros((0, 12)))
     servo_dctrl: Array = field(default_factory=lambda: np.zeros((0, 12)))
@@ -376,7 +378,7 @@ def _retarget_detail(e: object) -> str:
 
 
 class Replay(NamedTuple):
-    """Bare physics: the logged servo commands replayed through mj_step alone."""
+    """Bare physics: the logged drive inputs replayed through mj_step alone."""
 
     qpos: Array  # (n, nq) at the control instants, as in the log
     physics_s: float  # wall time of the stepping only
@@ -384,8 +386,8 @@ class Replay(NamedTuple):
 
 def replay_physics(s: Scenario, plan: PrecontactPlan, log: SimulationLog,
                    edit_spec: Callable[[mujoco.MjSpec], None] | None = None) -> Replay:
-    """Step the same model (built with the run's edit_spec) from the same start with the logged servo
-    set-points and velocities, the platform as in the run, and nothing else (no sensing, control or
+    """Step the same model (built with the run's edit_spec and joint drive) from the same start with the logged
+    drive inputs, the platform as in the run, and nothing else (no sensing, control or
     logging; the same world): the baseline cost of the physics. With the same inputs MuJoCo reproduces the
     run exactly (the object sensor only reads the state)."""
     world = log.world if log.world is not None else run_world(s, s.seed, 0)

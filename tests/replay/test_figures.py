@@ -27,8 +27,9 @@ def assert_real_png(path: Path, min_size: tuple[int, int] = (700, 400)) -> None:
 
 
 def test_the_paper_run_wrote_every_figure(paper_run) -> None:
-    names = sorted(f.path.name for f in paper_run.figures)
-    assert names == ["fig5_capture.png", "fig6a_box_trajectory.png", "fig6b_relative_force.png",
+    names = sorted(str(f.path.relative_to(paper_run.out / "figures")) for f in paper_run.figures)
+    assert names == ["cosim/fig5_capture.png", "cosim/fig6a_box_trajectory.png", "cosim/fig6b_relative_force.png",
+                     "fig5_capture.png", "fig6a_box_trajectory.png", "fig6b_relative_force.png",
                      "fig7a_trajectories.png", "fig7b_forces.png", "fig7c_peak_forces.png",
                      "fig8a_trajectories.png", "fig8b_forces.png", "fig8c_peak_forces.png"]
     for f in paper_run.figures:
