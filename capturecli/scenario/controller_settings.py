@@ -39,7 +39,8 @@ class ImpedanceConfig(Model):
 class ControllerConfig(Model):
     """The dual-arm coordinated compliance controller (paper section III)."""
 
-    period_s: PositiveFloat = 0.01
+    period_s: Annotated[float, Field(ge=1e-4, le=1.0)] = Field(
+        default=0.01, description="control period (s), 0.1 ms to 1 s")
     impedance: ImpedanceConfig = Field(default_factory=ImpedanceConfig)
     tracking_gain_1_s: PositiveVec6 = Field(
         default_factory=lambda: [10.0] * 6,
@@ -102,7 +103,8 @@ class ControllerConfig(Model):
 class SimulationConfig(Model):
     """MuJoCo physics settings and the thresholds of failure detection."""
 
-    timestep_s: PositiveFloat = 0.001
+    timestep_s: Annotated[float, Field(ge=1e-5, le=0.1)] = Field(
+        default=0.001, description="physics step (s), 10 us to 0.1 s")
     joint_drive: Literal["servo", "imposed"] = Field(
         default="servo",
         description="how the arm joints move: 'servo' through the UR5-like joint servos (compliant arms, "

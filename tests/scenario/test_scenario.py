@@ -155,3 +155,26 @@ def test_phase_boundaries_must_fall_on_control_steps(tmp_path: Path) -> None:
     p = _edit(tmp_path, "precontact_end_s: 10.0", "precontact_end_s: 10.005")
     err = _bad(p)
     assert "phases.precontact_end_s" in err and "control step" in err
+
+
+COSIM = SCENARIOS / "paper_va_5kg_cosim.yaml"
+
+
+@pytest.mark.parametrize(("period", "why"), [
+    ("2.0", "less than or equal to 1"),
+    ("0.00005", "greater than or equal to 0.0001"),
+    ("0.0025", "whole multiple of the physics timestep"),  # 2.5 physics steps of 1 ms
+])
+def test_the_control_period_is_bounded_and_a_whole_number_of_physics_steps(tmp_path: Path, period: str,
+                                                                          why: str) -> None:
+    """The co-simulation scenario's control period is a scenario value: out of its bounds, or not a whole
+    number of physics steps, the file is refused naming the field and its line; another valid period loads."""
+    text = COSIM.read_text()
+    assert "  period_s: 0.01\n" in text, "test setup: the co-simulation scenario states its period"
+    p = tmp_path / "cosim.yaml"
+    p.write_text(text.replace("  period_s: 0.01\n", f"  period_s: {period}\n"))
+    err = _bad(p)
+    assert "controller.period_s" in err and why in err and f"line {_line_of(p, 'period_s')}" in err, err
+    ok = tmp_path / "cosim_2ms.yaml"
+    ok.write_text(text.replace("  period_s: 0.01\n", "  period_s: 0.002\n"))
+    assert load_scenario(ok).controller.period_s == 0.002
