@@ -4,14 +4,15 @@ and the naive plan without impulse changes the box's momentum by nothing at its 
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
-from capturecli.contact.joint_drive import drive_spec_edit
+from capturecli.contact.joint_drive import IMPOSED_ARMATURE_KG_M2, drive_spec_edit, joint_drive
 from capturecli.contact.servo import servo_gains
 from capturecli.contact.simulate import replay_physics, simulate_capture
 from capturecli.postcontact.stage import optimise_postcontact
-from capturecli.robot.scene import build_scene
+from capturecli.robot.scene import build_scene, set_env, set_robot
 from capturecli.scenario import Scenario, load_scenario
 from tests.contact.inputs import joint_plan, lift_trajectory, precontact_posture
 from tests.helpers import SCENARIOS, with_sections
@@ -54,6 +55,39 @@ def test_imposed_motion_puts_the_joints_on_the_commanded_motion(default_scenario
     assert _tracking_error_rad(servo, slice(None)) > 1e3 * IMPOSED_TOLERANCE_RAD
     replay = replay_physics(s, plan, log)
     np.testing.assert_allclose(replay.qpos[:, :12], log.q_rad, atol=1e-12)
+
+
+def test_imposed_motion_is_the_command_at_every_physics_step(default_scenario) -> None:
+    """Over three periods of random commands, before each physics step the 12 joints sit at q_c + s qd_c
+    with the speed qd_c (s: time into the period), each mj_step moves them by h qd_c alone (the arms' weight
+    and the servos do not move heavy joints), and a period starts where the last one ended; the compiled
+    joints carry the imposed armature, the servo-driven ones do not."""
+    s = _with(default_scenario, "simulation", joint_drive="imposed")
+    scene = build_scene(s, edit_spec=drive_spec_edit(s, None))
+    m, d = scene.model, scene.new_data()
+    np.testing.assert_array_equal(m.dof_armature[scene.robot_dof], IMPOSED_ARMATURE_KG_M2)
+    assert build_scene(default_scenario).model.dof_armature[scene.robot_dof].max() < 1.0
+    h, period = s.simulation.timestep_s, s.controller.period_s
+    n_sub = round(period / h)
+    q_c = np.array(s.robot.left.q_init_rad + s.robot.right.q_init_rad)
+    set_env(scene, d, s, 0.0)
+    set_robot(scene, d, q_c, np.zeros(12))
+    drive = joint_drive(s, scene, d, n_sub)
+    drive.reset(q_c, np.zeros(12))
+    mujoco.mj_forward(m, d)
+    rng = np.random.default_rng(17)
+    for _ in range(3):
+        qd_c = rng.uniform(-0.5, 0.5, 12)
+        drive.command(q_c, qd_c, tau_ff=rng.normal(0.0, 20.0, 12), held=False)  # the torque does not apply
+        for j in range(n_sub):
+            q_step = q_c + j * h * qd_c
+            np.testing.assert_allclose(d.qpos[scene.robot_qpos], q_step, rtol=0.0, atol=1e-9)  # left there
+            drive.before_step()
+            np.testing.assert_allclose(d.qpos[scene.robot_qpos], q_step, rtol=0.0, atol=1e-15)
+            np.testing.assert_array_equal(d.qvel[scene.robot_dof], qd_c)
+            mujoco.mj_step(m, d)
+            np.testing.assert_allclose(d.qpos[scene.robot_qpos], q_step + h * qd_c, rtol=0.0, atol=1e-9)
+        q_c = q_c + period * qd_c  # the controller's integrated command
 
 
 def test_the_cosim_scenario_drives_the_joints_ten_times_as_stiffly(default_scenario, cosim) -> None:
