@@ -65,15 +65,20 @@ def paper(
         "scenarios"),
 ) -> None:
     """Reproduce the paper's evaluation (section V) into OUT: V-A end to end with the optimised and the naive
-    post-contact trajectory, the Fig 7 and Fig 8 optimisations, the figures and report.md with the reproduced
-    numbers beside the paper's."""
+    post-contact trajectory, with UR5-like servos and in the model of the paper's co-simulation (Fig 6 both
+    ways, each repeated with the plan's start perturbed), the Fig 7 and Fig 8 optimisations, the figures and
+    report.md with the reproduced numbers beside the paper's."""
     from capturecli.replay.paper import reproduce_paper
+    from capturecli.replay.report import fig6_medians
 
     with err_console.status("capture paper") as status:
         run = reproduce_paper(out, scenarios, on_step=lambda m: status.update(f"capture paper: {m}"))
     for method, outcomes in run.va.items():
         console.print(f"V-A ({method}): " + ", ".join(f"{o.stage} {o.status}" for o in outcomes), highlight=False,
                       soft_wrap=True)
+    for setting, (over_desired, over_optimal, n) in fig6_medians(run).items():
+        console.print(f"Fig 6, {setting}: naive peak {over_desired:.2f}x the desired squeeze, {over_optimal:.2f}x "
+                      f"the optimised peak (medians of {n} runs)", highlight=False, soft_wrap=True)
     for fig, runs in (("Fig 7", [o for o in run.fig7 if o.method == "optimal"]), ("Fig 8", run.fig8)):
         by = {st: [o.scenario.name for o in runs if o.status == st] for st in ("solved", "infeasible", "failed")}
         console.print(f"{fig}: {len(by['solved'])} solved" + "".join(

@@ -81,6 +81,16 @@ def fig6_ratios(records: list[dict[str, Any]]) -> dict[str, dict[str, list[float
     return out
 
 
+def fig6_medians(run: PaperRun) -> dict[str, tuple[float, float, int]]:
+    """Per Fig 6 setting: the medians of naive / desired and naive / optimised over its runs, and the number
+    of runs (empty before fig6_spread.json is written)."""
+    if not run.spread_path.is_file():
+        return {}
+    table = fig6_ratios(json.loads(run.spread_path.read_text())["records"])
+    return {k: (float(np.median(t["naive_over_desired"])), float(np.median(t["naive_over_optimal"])),
+                len(t["naive_over_optimal"])) for k, t in table.items() if t["naive_over_optimal"]}
+
+
 def _fig6_section(run: PaperRun) -> list[str]:
     """Fig 6 both ways: the naive and optimised peaks with their spread, the two ratios beside the paper's."""
     path = run.spread_path

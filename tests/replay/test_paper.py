@@ -13,6 +13,7 @@ from capturecli.replay.report import (
     PAPER_NAIVE_PEAK_N,
     PAPER_TRACKING_ERROR_MM,
     PAPER_VB_PEAK_N,
+    fig6_medians,
 )
 
 
@@ -112,8 +113,11 @@ def test_fig6_both_ways_reports_both_ratios_from_the_runs(paper_run) -> None:
             return f"{np.median(x):.2f} ({min(x):.2f}-{max(x):.2f})x"
 
         row = next(line for line in text.splitlines() if line.startswith(f"| {setting} |"))
-        assert spread_of([a / b for a, b in zip(naive, desired, strict=True)]) in row
-        assert spread_of([a / b for a, b in zip(naive, opt, strict=True)]) in row
+        over_desired = [a / b for a, b in zip(naive, desired, strict=True)]
+        over_optimal = [a / b for a, b in zip(naive, opt, strict=True)]
+        assert spread_of(over_desired) in row and spread_of(over_optimal) in row
+        # what `capture paper` prints
+        assert fig6_medians(paper_run)[setting] == (np.median(over_desired), np.median(over_optimal), len(idx))
         assert f"{np.median(naive):.1f} N ({min(naive):.1f}-{max(naive):.1f})" in row
     paper = next(line for line in text.splitlines() if line.startswith("| paper (MATLAB + ADAMS"))
     assert f"{PAPER_NAIVE_PEAK_N / PAPER_DESIRED_FORCE_N:.2f}x" in paper and "144 N" in paper
