@@ -73,16 +73,21 @@ def paper(
     quiet: QuietOpt = False,
 ) -> None:
     """Reproduce the paper's evaluation (section V) into OUT: V-A end to end with the optimised and the naive
-    post-contact trajectory, the Fig 7 and Fig 8 optimisations, the figures and report.md with the reproduced
-    numbers beside the paper's."""
+    post-contact trajectory, with UR5-like servos and in the model of the paper's co-simulation (Fig 6 both
+    ways, each repeated with the plan's start perturbed), the Fig 7 and Fig 8 optimisations, the figures and
+    report.md with the reproduced numbers beside the paper's."""
     from capturecli.data import data_dir
     from capturecli.replay.paper import reproduce_paper
+    from capturecli.replay.report import fig6_medians
 
     with stage_progress("capture paper", quiet=quiet) as progress:
         run = reproduce_paper(out, scenarios if scenarios is not None else data_dir("scenarios"),
                               on_step=progress.step)
     lines = [f"V-A ({method}): " + ", ".join(f"{o.stage} {o.status}" for o in outcomes)
              for method, outcomes in run.va.items()]
+    fig6 = fig6_medians(run)
+    lines += [f"Fig 6, {setting}: naive peak {over_desired:.2f}x the desired squeeze, {over_optimal:.2f}x the "
+              f"optimised peak (medians of {n} runs)" for setting, (over_desired, over_optimal, n) in fig6.items()]
     groups = {"fig7": [o for o in run.fig7 if o.method == "optimal"], "fig8": run.fig8}
     for fig, runs in groups.items():
         by = {st: [o.scenario.name for o in runs if o.status == st] for st in ("solved", "infeasible", "failed")}
@@ -94,6 +99,8 @@ def paper(
                        for o in outcomes] for m, outcomes in run.va.items()},
             **{fig: [{"scenario": o.scenario.name, "method": o.method, "status": o.status, "artifact": o.artifact,
                       "message": o.message} for o in runs] for fig, runs in groups.items()},
+            "fig6": {setting: {"naive_over_desired": d, "naive_over_optimised": o, "runs": n}
+                     for setting, (d, o, n) in fig6.items()},
             "figures": [{"path": f.path, "caption": f.caption} for f in run.figures], "times_s": run.times_s}
     report(data, *lines, json_out=json_out, quiet=quiet)
 

@@ -69,7 +69,8 @@ def optimise_postcontact(s: Scenario, method: Method = "optimal") -> Postcontact
         if method == "optimal":
             sol = optimal_knots(pb)
         else:
-            period = s.controller.period_s
+            # the start impulse over the first control period, or none (postcontact.naive_impulse)
+            period = s.controller.period_s if s.postcontact.naive_impulse == "control_period" else None
             t0 = time.perf_counter()
             knots = naive_motion(pb, np.linspace(0.0, pb.horizon_s, pb.knots), impulse_duration_s=period)
             traj = naive_motion(pb, tau, impulse_duration_s=period)
