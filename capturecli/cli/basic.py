@@ -77,8 +77,24 @@ def scenario_table(s: Scenario) -> Table:
               f"{fmt_vec(s.controller.impedance.mass)} B {fmt_vec(s.controller.impedance.damping)} "
               f"K {fmt_vec(s.controller.impedance.stiffness)}")
     t.add_row("simulation", f"timestep {s.simulation.timestep_s * 1e3:g} ms, seed {s.seed}")
+    _closed_loop_rows(t, s)
     t.add_row("hash", scenario_hash(s)[:16])
     return t
+
+
+def _closed_loop_rows(t: Table, s: Scenario) -> None:
+    """What differs in the simulated world, and what the robot senses (docs/closedloop.md)."""
+    from capturecli.scenario.world import varied_names
+
+    varied = varied_names(s)
+    t.add_row("world", ", ".join(varied) if varied else "as the scenario")
+    op = s.sensing.object_pose if s.sensing is not None else None
+    if op is None:
+        t.add_row("sensing", "ideal (the controller acts on the prediction)")
+    else:
+        t.add_row("sensing", f"object pose at {op.rate_hz:g} Hz, {op.latency_s * 1e3:g} ms late, noise "
+                  f"{op.position_noise_m * 1e3:g} mm / {np.degrees(op.orientation_noise_rad):.3g} deg, dropouts "
+                  f"{op.dropout_probability:g}; estimator {'on' if s.senses_object else 'off'}")
 
 
 def _scenario_data(path: Path, s: Scenario) -> dict[str, Any]:

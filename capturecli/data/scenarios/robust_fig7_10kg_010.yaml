@@ -1,7 +1,7 @@
-# Robustness study (issue 10): Paper section V-B (Fig 7): the V-A case with a 10 kg box on a platform moving at 0.1 m/s; capture it and lift it
-# The world differs from the scenario the stages plan for (world:), and the object is sensed (sensing:):
-# the acceptance distribution of issue 10. Run: capture robustness robust_fig7_10kg_010.yaml --trials 200 -o DIR
-# 0.2 m above the platform in 5 s, gravity on (limits below).
+# Robustness study (issue 10). Paper section V-B (Fig 7): a 10 kg box on a platform moving at 0.1 m/s, lifted 0.2 m in 5 s,
+# in a world that differs from the scenario the stages plan for (world:), with the object sensed
+# (sensing:): the acceptance distribution of issue 10.
+#   capture robustness robust_fig7_10kg_010.yaml --trials 200 -o DIR
 name: robust_fig7_10kg_010
 description: >
   Paper V-B / Fig 7. 10 kg box on a platform at 0.1 m/s along +x; the left arm (master) takes the

@@ -1,7 +1,7 @@
-# Robustness study (issue 10): Paper section V-A (Table I): a 5 kg box on a platform moving at 0.04 m/s; capture it and lift it
-# The world differs from the scenario the stages plan for (world:), and the object is sensed (sensing:):
-# the acceptance distribution of issue 10. Run: capture robustness robust_va_5kg.yaml --trials 200 -o DIR
-# 0.2 m above the platform in 5 s with palm wrenches limited to +-80 per component, gravity on.
+# Robustness study (issue 10). Paper section V-A (Table I): a 5 kg box on a platform moving at 0.04 m/s, lifted 0.2 m in 5 s,
+# in a world that differs from the scenario the stages plan for (world:), with the object sensed
+# (sensing:): the acceptance distribution of issue 10.
+#   capture robustness robust_va_5kg.yaml --trials 200 -o DIR
 name: robust_va_5kg
 description: >
   Paper V-A / Table I. 5 kg box on a platform at 0.04 m/s along +x; the left arm (master) takes the
