@@ -17,7 +17,8 @@ from capturecli.scenario import load_scenario
 if TYPE_CHECKING:
     from capturecli.precontact.plan import PrecontactResult
 
-TimeoutOpt = Annotated[float, typer.Option("--timeout", help="Planner time limit (s), > 0.")]
+TimeoutOpt = Annotated[float, typer.Option("--timeout", help="Time limit of the whole stage (s), > 0: the "
+                                           "posture search, planning, shortcuts and the re-check.")]
 STEPS = ("collision model", "pre-contact posture", "planning", "shortcutting", "re-check")
 
 
@@ -31,14 +32,16 @@ def _summary_table(result: PrecontactResult, output: Path) -> Table:
                   f"{fmt_vec(p['position_m'])} m, quat {fmt_vec(p['quat_wxyz'])}")
     c, co = sm["min_clearance_at"], sm["min_object_clearance_at"]
     t.add_row("min clearance", f"{c['distance_m']:.4f} m between {c['between'][0]} and {c['between'][1]} at "
-              f"t = {c['t_s']:.3f} s near {fmt_vec(c['point_world_m'])} m (required {sm['clearance_m']:g} m)")
+              f"t = {c['t_s']:.3f} s near {fmt_vec(c['point_world_m'])} m (that pair requires {c['required_m']:g} m)")
     t.add_row("  to the object", f"{co['distance_m']:.4f} m ({co['between'][0]}) at t = {co['t_s']:.3f} s "
-              f"(required {sm['object_clearance_m']:g} m)")
+              f"(required {co['required_m']:g} m)")
     rc = sm["recheck"]
     t.add_row("re-check", f"{rc['samples']} samples at {rc['rate_hz']:g} Hz ({rc['library']}): "
               f"{rc['collisions']} collisions, {rc['below_clearance']} below clearance")
-    t.add_row("planner", f"{sm['planning_time_s'] * 1e3:.1f} ms, {sm['states']} states, "
-              f"{sm['collision_checks']} collision checks ({sm['checks_per_s'] / 1e3:.0f} k/s), seed {sm['seed']}")
+    t.add_row("planner", f"RRT-Connect {sm['planning_time_s'] * 1e3:.1f} ms, {sm['states']} states, "
+              f"{sm['collision_checks']} collision checks ({sm['checks_per_s'] / 1e3:.0f} k/s); with shortcuts and "
+              f"timing {sm['path_time_s'] * 1e3:.1f} ms, {sm['path_collision_checks']} checks; seed {sm['seed']}"
+              + (f", {sm['planning_attempts']} attempts" if sm["planning_attempts"] > 1 else ""))
     t.add_row("trajectory", f"{len(sm['waypoint_times_s'])} waypoints at {fmt_vec(sm['waypoint_times_s'])} s "
               f"({sm['waypoints_planned']} planned); peak speed {sm['peak_speed_fraction']:.0%} and "
               f"acceleration {sm['peak_acceleration_fraction']:.0%} of the limits; "

@@ -1,168 +1,248 @@
-"""The planner's collision checker: is the robot at configuration q clear of everything at time t?
+"""The planner's collision checker: how far the robot at configuration q is from everything at time t.
 
 MuJoCo's collision pipeline on the scenario's scene (capturecli.robot.scene) with the scene placed where
-env(t) puts it. Only the pairs of `pairs.collision_pairs` are checked, each as an explicit MuJoCo pair whose
-margin is its required clearance plus half the edge resolution and the pipeline's tolerance
-(resolution.check_margin_m), so MuJoCo reports a contact exactly when a pair is closer than that: a state
-is valid when there is no contact. The scene's state at many instants is built with numpy in one go, so
-the per-state loop only copies arrays and calls MuJoCo.
+env(t) puts it. Only the pairs of `pairs.collision_pairs` are checked, each as an explicit MuJoCo pair. A
+state is *valid* when every pair keeps its clearance plus `keep_m` (half the edge resolution when planning)
+plus the distance tolerance (resolution.check_margin_m). Each pair's MuJoCo margin reaches `look_ahead_m`
+beyond that, so the pipeline also reports the distance of every pair that is near (within the look-ahead);
+pairs farther away are known to be at least that far. The *slack* of a pair at a state is a lower bound on
+its distance minus its clearance; the motion checks (edges.py) space their states by it.
+
+Distances are exact up to the measured tolerance because MuJoCo's multi-contact CCD is switched off in the
+checking model: with it on, cylinder pairs (the palm plate, the force sensor, the bases) report distances up
+to 0.6 mm too large near contact and up to 0.13 m too large within a 0.3 m margin (measured against coal and
+`mj_geomDistance`); with it off, within 0.001 mm (tests/precontact/test_collision.py). The scene's state at
+many instants is built with numpy in one go, so the per-state loop only copies arrays and calls MuJoCo.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import TYPE_CHECKING, NamedTuple
 
 import mujoco
 import numpy as np
 
 from capturecli.precontact.pairs import PairPolicy, collision_pairs
-from capturecli.precontact.resolution import check_margin_m
+from capturecli.precontact.resolution import DISTANCE_TOLERANCE_M, pair_lever_arms_m
+from capturecli.precontact.scene_speeds import SceneSpeeds, pair_bodies
+from capturecli.precontact.scene_track import SceneTrack
 from capturecli.robot.scene import MjScene, build_scene
-from capturecli.scenario.env import object_pose_riding
-from capturecli.scenario.motion import Motion, Poses, WaypointMotion
-from capturecli.spatial import Array, quat_wxyz_from_rotation
+from capturecli.spatial import Array
 
 if TYPE_CHECKING:
     from capturecli.scenario.models import Scenario
 
+# How far beyond a pair's check margin MuJoCo reports its distance when planning (m). Larger values let one
+# check vouch for a longer stretch of a motion; they also make each collision pass slower (more narrow-phase
+# pairs). Measured on the bench cases (bench/README.md).
+LOOK_AHEAD_M = 0.2
+LEVER_REF_M = 4.0  # m/rad: a pair whose lever arms sum to this gets the whole look-ahead
+LEVER_CAP = 2.0
+
 
 class Contact(NamedTuple):
-    """A checked pair closer than its margin: geom names, their distance (m, < 0: penetration) and margin."""
+    """A checked pair closer than the check keeps: geom names, their distance (m, < 0: penetration), the
+    distance the check keeps and the pair's required clearance (m)."""
 
     geom_a: str
     geom_b: str
     distance_m: float
     margin_m: float
+    clearance_m: float
 
     def describe(self) -> str:
         gap = f"{self.distance_m:.4f} m apart" if self.distance_m >= 0 else f"{-self.distance_m:.4f} m deep"
-        return f"{self.geom_a} and {self.geom_b} ({gap}; the check keeps {self.margin_m:.4f} m)"
-
-
-def _constant_rotation(motion: Motion) -> bool:
-    """Whether a motion only translates (static, constant velocity, or waypoints of one orientation)."""
-    if isinstance(motion, WaypointMotion):
-        return all(w.rpy_rad == motion.waypoints[0].rpy_rad for w in motion.waypoints)
-    return True
-
-
-class _EnvBody(NamedTuple):
-    """A moving scene body: its pose at times t, and its quaternion if it never turns (else None)."""
-
-    poses: Callable[[Array], Poses]
-    quat_wxyz: Array | None
-
-
-def _env_body(poses: Callable[[Array], Poses], constant: bool) -> _EnvBody:
-    return _EnvBody(poses, quat_wxyz_from_rotation(poses(np.zeros(1))[1][0]) if constant else None)
-
-
-def _place(body: _EnvBody, t: Array) -> tuple[Array, Array]:
-    p, R = body.poses(t)
-    return p, (quat_wxyz_from_rotation(R) if body.quat_wxyz is None else body.quat_wxyz)
+        return (f"{self.geom_a} and {self.geom_b} ({gap}; the pair needs {self.clearance_m:g} m, the check "
+                f"keeps {self.margin_m:.4f} m)")
 
 
 class SceneChecker:
-    """Collision checks of the robot at (q, t) against itself and the scene at env(t); counts its checks."""
+    """Distances of the robot at (q, t) to itself and to the scene at env(t); counts its collision passes.
 
-    def __init__(self, s: Scenario) -> None:
+    keep_m: what every valid state keeps beyond each pair's clearance (default: half the scenario's edge
+    resolution); look_ahead_m: how much farther distances are reported (default LOOK_AHEAD_M; 0: a verdict
+    only); tolerance_m: what every measured distance gives up (the measured error of the pipeline)."""
+
+    def __init__(self, s: Scenario, *, keep_m: float | None = None, look_ahead_m: float | None = None,
+                 tolerance_m: float = DISTANCE_TOLERANCE_M) -> None:
         cfg = s.precontact
         probe = build_scene(s)
         self.policy: PairPolicy = collision_pairs(probe, s)
         self.resolution_m = cfg.edge_resolution_m
+        self.keep_m = 0.5 * cfg.edge_resolution_m if keep_m is None else float(keep_m)
+        self.look_ahead_m = float(LOOK_AHEAD_M if look_ahead_m is None else look_ahead_m)
+        self.tolerance_m = float(tolerance_m)
+        pairs = self.policy.checked
+        self.clearance_m = np.array([p.clearance_m for p in pairs])
+        valid_at = self.clearance_m + self.keep_m + self.tolerance_m  # a valid state keeps these distances
+        # Each pair's look-ahead: with a body that moves by itself, the whole look-ahead (its distance changes
+        # with time as well as with the joints); otherwise in proportion to how fast the joints can change the
+        # distance, the sum of the pair's lever arms against LEVER_REF_M (pairs that barely change, an arm's
+        # neighbouring links or the shoulder and the floor, need little; a pair across the arms up to LEVER_CAP
+        # times the look-ahead).
+        self.lever_arms_m = pair_lever_arms_m(probe, self.policy)  # (n_pairs, 12) m/rad
+        self.speeds = SceneSpeeds(s, probe)
+        self.pair_body = pair_bodies([p.geom_b for p in pairs], self.speeds)
+        moving = np.append(self.speeds.body_max_m_s(), 0.0)[self.pair_body] > 0.0
+        share = np.minimum(LEVER_CAP, self.lever_arms_m.sum(axis=1) / LEVER_REF_M)
+        self.pair_look_ahead_m = self.look_ahead_m * np.where(moving, np.maximum(share, 1.0), share)
+        self.far_slack_m = self.keep_m + self.pair_look_ahead_m  # what a pair MuJoCo does not report keeps
 
         def own_pairs(spec: mujoco.MjSpec) -> None:
             for g in spec.geoms:
                 g.contype, g.conaffinity = 0, 0
-            for p in self.policy.checked:
-                spec.add_pair(geomname1=p.geom_a, geomname2=p.geom_b, condim=1,
-                              margin=check_margin_m(p.clearance_m, self.resolution_m))
+            for p, v in zip(pairs, valid_at + self.pair_look_ahead_m, strict=True):
+                spec.add_pair(geomname1=p.geom_a, geomname2=p.geom_b, condim=1, margin=float(v))
 
-        self._policy_order = {(p.geom_a, p.geom_b) for p in self.policy.checked}
         self.scenario = s
         self.scene: MjScene = build_scene(s, edit_spec=own_pairs)
-        self.model = self.scene.model
+        self.model = m = self.scene.model
+        m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)  # exact distances (module docstring)
         self.data = self.scene.new_data()
         self.checks = 0
+        self._pair_of = np.full((m.ngeom, m.ngeom), -1, dtype=int)  # pair index of (geom, geom), both orders
+        for k, p in enumerate(pairs):
+            a, b = m.geom(p.geom_a).id, m.geom(p.geom_b).id
+            self._pair_of[a, b] = self._pair_of[b, a] = k
+        self._offset = self.clearance_m + self.tolerance_m
+        self._valid_range = (float(self._offset.min() + self.keep_m), float(self._offset.max() + self.keep_m))
         sc = self.scene
+        self._track = SceneTrack(s, s.phases.postcontact_end_s)
         self._robot = sc.robot_qpos
-        self._plat = np.arange(sc.platform_qpos, sc.platform_qpos + 7)
-        self._obj = np.arange(sc.object_qpos, sc.object_qpos + 7)
-        self._mocap = [sc.obstacle_mocap[o.name] for o in s.obstacles]
-        self._qpos0 = self.model.qpos0.copy()
-        platform_turns = not _constant_rotation(s.platform.motion)
-        self._platform = _env_body(s.platform.motion.pose_at, not platform_turns)
-        self._object = _env_body(lambda t: object_pose_riding(s, t), not platform_turns)
-        self._obstacles = [_env_body(o.motion.pose_at, _constant_rotation(o.motion)) for o in s.obstacles]
-        covered = np.concatenate([self._robot, self._plat, self._obj])
-        self._qpos_covered = len(set(covered.tolist())) == self.model.nq  # every qpos entry is set per state
-        if sorted(self._mocap) != list(range(self.model.nmocap)):
+        self._plat, self._obj = sc.platform_qpos, sc.object_qpos
+        self._mocap = np.array([sc.obstacle_mocap[o.name] for o in s.obstacles], dtype=int)
+        if sorted(self._mocap.tolist()) != list(range(m.nmocap)):
             raise RuntimeError("the scene's mocap bodies are not exactly the obstacles")  # pragma: no cover
+        # Everything that does not change from state to state: the robot's other qpos entries (none), the
+        # orientations of the bodies that never turn.
+        self._qpos0 = m.qpos0.copy()
+        quat = self._track.quat_wxyz
+        self._qpos0[self._plat + 3:self._plat + 7], self._qpos0[self._obj + 3:self._obj + 7] = quat[0], quat[1]
+        self._mocap_quat = np.empty((len(self._mocap), 4))
+        self._mocap_quat[self._mocap] = quat[2:]
+        self._turning = self._track.turning
 
     # ------------------------------------------------------------------ scene at many instants
-    def _stack(self, q: Array, t: Array) -> tuple[Array, Array, Array]:
-        """qpos (n, nq), mocap positions (n, k, 3) and quaternions (n, k, 4) of states (q (n, 12), t (n,))."""
+    def _stack(self, q: Array, t: Array) -> tuple[Array, Array, Array | None]:
+        """qpos (n, nq), mocap positions (n, k, 3) and, if an obstacle turns, quaternions (n, k, 4) of the
+        states (q (n, 12) rad, t (n,) s)."""
         n = t.shape[0]
-        qpos = np.empty((n, self.model.nq)) if self._qpos_covered else np.tile(self._qpos0, (n, 1))
+        qpos = np.empty((n, self.model.nq))
+        qpos[:] = self._qpos0
         qpos[:, self._robot] = q
-        qpos[:, self._plat[:3]], qpos[:, self._plat[3:]] = _place(self._platform, t)
-        qpos[:, self._obj[:3]], qpos[:, self._obj[3:]] = _place(self._object, t)
-        k = len(self._mocap)
-        mpos, mquat = np.empty((n, k, 3)), np.empty((n, k, 4))
-        for body, idx in zip(self._obstacles, self._mocap, strict=True):
-            mpos[:, idx], mquat[:, idx] = _place(body, t)
+        p = self._track.positions(t)
+        qpos[:, self._plat:self._plat + 3], qpos[:, self._obj:self._obj + 3] = p[:, 0], p[:, 1]
+        mpos = np.empty((n, len(self._mocap), 3))
+        mpos[:, self._mocap] = p[:, 2:]
+        mquat = None
+        if self._turning:
+            turned = self._track.turning_quats(t)
+            mquat = np.broadcast_to(self._mocap_quat, (n, len(self._mocap), 4)).copy()
+            for j, b in enumerate(self._turning):
+                if b == 0:
+                    qpos[:, self._plat + 3:self._plat + 7] = turned[:, j]
+                elif b == 1:
+                    qpos[:, self._obj + 3:self._obj + 7] = turned[:, j]
+                else:
+                    mquat[:, self._mocap[b - 2]] = turned[:, j]
         return qpos, mpos, mquat
 
-    def _collide(self, qpos: Array, mpos: Array, mquat: Array) -> int:
-        m, d = self.model, self.data
-        d.qpos[:] = qpos
-        if mpos.shape[0]:
-            d.mocap_pos[:] = mpos
-            d.mocap_quat[:] = mquat
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_collision(m, d)
-        self.checks += 1
-        return int(d.ncon)
-
-    # ------------------------------------------------------------------ queries
-    def first_collision(self, q: Array, t: Array) -> int:
-        """Index of the first state (in the given order) that is in collision, or -1 if all are clear.
-
-        q (n, 12) rad, t (n,) s. The hot loop of the planner: one MuJoCo collision pass per state."""
+    def _passes(self, q: Array, t: Array):  # noqa: ANN202 - a generator of nothing, see below
+        """Run the collision pass of each state in turn (q (n, 12) rad, t (n,) s); yields after each one, with
+        self.data holding its contacts. Counts one check per state that was run."""
         qpos, mpos, mquat = self._stack(np.atleast_2d(q), np.atleast_1d(t))
         m, d = self.model, self.data
         kinematics, collision = mujoco.mj_kinematics, mujoco.mj_collision
-        d_qpos, d_mpos, d_mquat = d.qpos, d.mocap_pos, d.mocap_quat
+        d_qpos, d_mpos = d.qpos, d.mocap_pos
         has_obstacles = mpos.shape[1] > 0
-        for k in range(qpos.shape[0]):
-            d_qpos[:] = qpos[k]
+        if has_obstacles:
+            d.mocap_quat[:] = self._mocap_quat
+        for i in range(qpos.shape[0]):
+            d_qpos[:] = qpos[i]
             if has_obstacles:
-                d_mpos[:] = mpos[k]
-                d_mquat[:] = mquat[k]
+                d_mpos[:] = mpos[i]
+                if mquat is not None:
+                    d.mocap_quat[:] = mquat[i]
             kinematics(m, d)
             collision(m, d)
-            if d.ncon:
-                self.checks += k + 1
-                return k
-        self.checks += qpos.shape[0]
+            self.checks += 1
+            yield i
+
+    def _violated(self) -> bool:
+        """Whether the state in self.data keeps less than a valid state must."""
+        d = self.data
+        n = d.ncon
+        if not n:
+            return False
+        dist = d.contact.dist[:n]
+        closest = dist.min()
+        lo, hi = self._valid_range
+        return bool(closest < lo or (closest < hi and self._slack_of(dist, d.contact.geom[:n]).min() < self.keep_m))
+
+    # ------------------------------------------------------------------ queries
+    def slacks(self, q: Array, t: Array, *, stop_below: float | None = None) -> Array:
+        """Slack (n, n_pairs) m of states q (n, 12) rad at t (n,) s: a lower bound on each pair's distance
+        minus its clearance (its exact distance, less the tolerance, within the look-ahead; the look-ahead
+        itself beyond). With stop_below (at most keep_m), stops after the first state whose smallest slack is
+        below it (fewer rows are returned then; the last one is that state's)."""
+        n = len(np.atleast_1d(t))
+        d = self.data
+        counts, dists, geoms = [], [], []
+        # A state is surely valid if its closest contact keeps the largest valid distance of any pair, surely
+        # not if it keeps less than the smallest; only in between are its contacts' pairs looked up.
+        lo, hi = self._valid_range
+        for i in self._passes(q, t):
+            c = d.ncon
+            counts.append(c)
+            if c:
+                con = d.contact
+                dist = con.dist[:c].copy()
+                dists.append(dist), geoms.append(con.geom[:c].copy())
+                if stop_below is not None:
+                    closest = dist.min()
+                    if closest < lo or (closest < hi and self._slack_of(dist, geoms[-1]).min() < stop_below):
+                        n = i + 1
+                        break
+        out = np.empty((n, len(self._offset)))
+        out[:] = self.far_slack_m
+        if dists:
+            g = np.concatenate(geoms)
+            k = self._pair_of[g[:, 0], g[:, 1]]
+            at = (np.repeat(np.arange(len(counts)), counts), k)
+            out[at] = np.inf
+            np.minimum.at(out, at, np.concatenate(dists) - self._offset[k])
+        return out
+
+    def _slack_of(self, dist: Array, geom: Array) -> Array:
+        return dist - self._offset[self._pair_of[geom[:, 0], geom[:, 1]]]
+
+    def slack(self, q: Array, t: float) -> Array:
+        """Slack (n_pairs,) m of one state (see `slacks`)."""
+        return self.slacks(q, np.array([t]))[0]
+
+    def first_collision(self, q: Array, t: Array) -> int:
+        """Index of the first state (in the given order) that is not valid, or -1 if all are (q (n, 12) rad,
+        t (n,) s): one MuJoCo collision pass per state, up to the first invalid one."""
+        for i in self._passes(q, t):
+            if self._violated():
+                return i
         return -1
 
     def is_clear(self, q: Array, t: float) -> bool:
-        """Whether configuration q (12,) is clear of everything at time t (s)."""
+        """Whether configuration q (12,) is valid at time t (s)."""
         return self.first_collision(q, np.array([t])) < 0
 
     def contacts(self, q: Array, t: float) -> list[Contact]:
-        """The checked pairs closer than their margin at (q, t), closest first (for messages)."""
-        qpos, mpos, mquat = self._stack(np.atleast_2d(q), np.array([t]))
-        self._collide(qpos[0], mpos[0], mquat[0])
-        m, d = self.model, self.data
-        seen: dict[tuple[str, str], Contact] = {}
+        """The checked pairs closer than a valid state keeps at (q, t), closest first (for messages)."""
+        for _ in self._passes(q, np.array([t])):
+            pass
+        d = self.data
+        pairs = self.policy.checked
+        seen: dict[int, Contact] = {}
         for c in d.contact[: d.ncon]:
-            a, b = m.geom(c.geom1).name, m.geom(c.geom2).name
-            if (a, b) not in self._policy_order:
-                a, b = b, a  # name the moving robot geom first, as the policy does
-            key = (a, b)
-            if key not in seen or c.dist < seen[key].distance_m:
-                seen[key] = Contact(a, b, float(c.dist), float(c.includemargin))
+            k = int(self._pair_of[c.geom1, c.geom2])
+            p = pairs[k]
+            keep = p.clearance_m + self.keep_m + self.tolerance_m
+            if c.dist < keep and (k not in seen or c.dist < seen[k].distance_m):
+                seen[k] = Contact(p.geom_a, p.geom_b, float(c.dist), keep, p.clearance_m)
         return sorted(seen.values(), key=lambda c: c.distance_m - c.margin_m)

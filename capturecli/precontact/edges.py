@@ -1,34 +1,61 @@
 """Checking one motion (q_a, t_a) -> (q_b, t_b) of the planner: forward in time, within the joint limits, and
-collision-free at every instant under the rest-to-rest quintic time law (timing.py).
+keeping every pair's clearance at every instant under the time law (timing.py). Distance-based: how densely
+a stretch of the motion is checked follows from how far its checked ends are from what is near them.
 
-The motion is checked at n + 1 evenly spaced instants tau = k / n. Between two of them the robot's points
-move by at most (15/8) sum_j |dq_j| r_j / n (the blend's peak slope times the lever-arm bound of
-resolution.py) and the scene's by at most v_env dt / n, so n is the smallest count that keeps their sum
-within the edge resolution: then nothing between checks comes closer than the required clearance.
-States are visited end first, then coarse to fine, so a blocked motion is usually rejected early.
+Every checked state s gives, for each pair p, a slack s_p: a lower bound on the pair's distance minus its
+clearance (collision.py). Over a stretch [tau_0, tau_1] of the motion, pair p's distance changes by at most
+need_p = L_p . travel(tau_0, tau_1) + v_p (t_1 - t_0): the robot's part from the pair's lever arms and each
+joint's travel under the time law (resolution.py), the scene's from the speed bound of the pair's body in the
+motion's time window (scene_speeds.py). If need_p <= s_p(tau_0) + s_p(tau_1) for every pair, the stretch is
+safe: at any instant between, the distance travelled from one end or the other is within that end's slack
+(the two parts add up to need_p), so the pair keeps its clearance. Otherwise the stretch is split at its
+middle and the middle state is checked. Stretches are refined level by level (all the open stretches of one
+level at once), so a blocked motion is usually rejected after a few coarse checks.
+
+A state is valid only if every slack is at least `keep_m` (half the edge resolution), so a stretch whose need
+is within the resolution is always safe: the refinement stops there at the latest, and a motion is never
+checked more densely than at the resolution. Far from everything, one check vouches for a long stretch.
+The slack of each motion's ends is cached (tree states start and end many motions).
 """
 
 from __future__ import annotations
 
+import time
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from capturecli.interpolation import quintic_blend
 from capturecli.precontact.collision import SceneChecker
-from capturecli.precontact.resolution import env_speed_bound_m_s, joint_lever_arms_m, sample_count
-from capturecli.precontact.timing import PEAK_SPEED_FACTOR, segment_within_limits
+from capturecli.precontact.timing import REST_TO_REST, TimeLaw
 from capturecli.spatial import Array
 
 if TYPE_CHECKING:
     from capturecli.scenario.models import Scenario
 
+MAX_LEVELS = 40  # refinement depth guard (2^-40 of a motion); reached only if keep_m were 0
+MAX_PIECES = 64  # most parts one stretch is split into at once
+SPLIT_FACTOR = 1.0  # parts per stretch: this times what its ends' slacks ask for
 
-def coarse_to_fine(n: int) -> Array:
-    """Indices n, then 1 .. n-1 ordered by their largest power-of-two divisor (n/2-ish first)."""
-    k = np.arange(1, n)
-    order = k[np.argsort(-(k & -k), kind="stable")]
-    return np.concatenate([[n], order]).astype(int)
+
+def _bisection_ranks(n: int) -> Array:
+    """rank[k] for k = 0 .. n: the order in which bisecting 0 .. n visits the interior index k (coarse to
+    fine; the ends get n)."""
+    rank = np.full(n + 1, n)
+    queue, r = [(0, n)], 0
+    while queue:
+        a, b = queue.pop(0)
+        if b - a < 2:
+            continue
+        m = (a + b) // 2
+        rank[m], r = r, r + 1
+        queue += [(a, m), (m, b)]
+    return rank
+
+
+_RANK = np.full((MAX_PIECES + 1, MAX_PIECES + 1), MAX_PIECES)  # _RANK[n, k]: for a stretch cut into n parts
+for _n in range(1, MAX_PIECES + 1):
+    _RANK[_n, : _n + 1] = _bisection_ranks(_n)
+CACHE_STATES = 50_000  # endpoint slacks kept (oldest dropped first)
 
 
 class EdgeCounters(NamedTuple):
@@ -41,55 +68,146 @@ class EdgeCounters(NamedTuple):
 
 
 class EdgeChecker:
-    """Directed motion checks for the planner and the shortcutter."""
+    """Directed motion checks for the planner and the shortcutter. After `deadline` (time.perf_counter()
+    seconds) every check fails at once and `expired` is set, so that no caller runs past its time."""
 
-    def __init__(self, checker: SceneChecker, v_max_rad_s: Array, a_max_rad_s2: Array, lever_arms_m: Array,
-                 env_speed_m_s: float) -> None:
+    def __init__(self, checker: SceneChecker, v_max_rad_s: Array, a_max_rad_s2: Array, *,
+                 law: TimeLaw = REST_TO_REST) -> None:
+        if checker.keep_m <= 0.0:
+            raise ValueError("motion checks need states that keep a positive slack (keep_m > 0)")
         self.checker = checker
         self.v_max = np.asarray(v_max_rad_s, dtype=float)
         self.a_max = np.asarray(a_max_rad_s2, dtype=float)
-        self.lever_arms_m = np.asarray(lever_arms_m, dtype=float)
-        self.env_speed_m_s = float(env_speed_m_s)
-        self.resolution_m = checker.resolution_m
+        self.lever_arms_T = np.ascontiguousarray(checker.lever_arms_m.T)  # (12, n_pairs) m/rad
+        self.speeds = checker.speeds
+        self.pair_body = checker.pair_body
+        self.law = law
+        self.keep_m = checker.keep_m
+        self.deadline = np.inf
+        self.expired = False
         self._counts = [0, 0, 0, 0]
+        self._cache: dict[tuple[bytes, float], Array] = {}
 
     @property
     def counters(self) -> EdgeCounters:
         return EdgeCounters(*self._counts)
 
-    def steps(self, dq_rad: Array, dt_s: float) -> int:
-        """Number of intervals the motion is checked in (see the module docstring)."""
-        robot_m = PEAK_SPEED_FACTOR * float(np.abs(dq_rad) @ self.lever_arms_m)
-        return sample_count(robot_m, self.env_speed_m_s * dt_s, self.resolution_m)
+    def _remember(self, q: Array, t: float, s: Array) -> None:
+        if len(self._cache) >= CACHE_STATES:
+            del self._cache[next(iter(self._cache))]
+        self._cache[(q.tobytes(), float(t))] = s
 
-    def motion_valid(self, q_a: Array, t_a: float, q_b: Array, t_b: float, *, acceleration: bool = True) -> bool:
-        """Whether the robot may move from q_a at t_a to q_b at t_b (q_a itself is taken as checked).
+    def state_slack(self, q: Array, t: float) -> Array | None:
+        """The slack (n_pairs,) m of a state, or None if the state is not valid (cached when valid)."""
+        q = np.asarray(q, dtype=float)
+        hit = self._cache.get((q.tobytes(), float(t)))
+        if hit is not None:
+            return hit
+        s = self.checker.slack(q, t)
+        if s.min() < self.keep_m:
+            return None
+        self._remember(q, t, s)
+        return s
 
-        acceleration=False skips the acceleration limit (the planner's raw edges: each one stops at its
-        ends, which the shortcutter removes; the final segments are checked with it)."""
+    def state_valid(self, q: Array, t: float) -> bool:
+        """Whether (q, t) keeps every pair's clearance plus keep_m."""
+        return not self.out_of_time() and self.state_slack(q, t) is not None
+
+    def out_of_time(self) -> bool:
+        """Whether the deadline has passed (and from then on every check fails)."""
+        if not self.expired and time.perf_counter() > self.deadline:
+            self.expired = True
+        return self.expired
+
+    def motion_valid(self, q_a: Array, t_a: float, q_b: Array, t_b: float, *, raw: bool = False) -> bool:
+        """Whether the robot may move from q_a at t_a to q_b at t_b under the time law (both ends included).
+
+        raw=True (the planner's raw edges) holds the motion only to the joints' average speed limit, as a
+        linear law would be: each raw edge stops at its ends, which shortcutting and retiming remove, and
+        every segment of the final trajectory is held to the time law's speed and acceleration limits.
+        The collision check is the same either way: under the time law, between exactly these times."""
         c = self._counts
         c[0] += 1
+        if self.out_of_time():
+            return False
         dt = t_b - t_a
         if dt <= 0.0:
             c[1] += 1
             return False
-        dq = np.asarray(q_b) - np.asarray(q_a)
-        if not segment_within_limits(dq, dt, self.v_max, self.a_max if acceleration else np.inf):
+        q_a, q_b = np.asarray(q_a, dtype=float), np.asarray(q_b, dtype=float)
+        if not (np.all(np.abs(q_b - q_a) <= self.v_max * dt) if raw
+                else self.law.within_limits(q_a, t_a, q_b, t_b, self.v_max, self.a_max)):
             c[2] += 1
             return False
-        n = self.steps(dq, dt)
-        tau = coarse_to_fine(n) / n
-        q = np.asarray(q_a)[None, :] + quintic_blend(tau)[:, None] * dq[None, :]
-        if self.checker.first_collision(q, t_a + tau * dt) >= 0:
+        if not self._clear(q_a, t_a, q_b, t_b):
             c[3] += 1
             return False
         return True
 
+    def _clear(self, q_a: Array, t_a: float, q_b: Array, t_b: float) -> bool:
+        """The distance-based refinement of the module docstring."""
+        keep, dt = self.keep_m, t_b - t_a
+        s_a, s_b = self._cache.get((q_a.tobytes(), float(t_a))), self._cache.get((q_b.tobytes(), float(t_b)))
+        if s_a is None and s_b is None:
+            ends = self.checker.slacks(np.stack([q_b, q_a]), np.array([t_b, t_a]), stop_below=keep)
+            if len(ends) < 2 or ends[-1].min() < keep:
+                return False
+            s_b, s_a = ends
+            self._remember(q_a, t_a, s_a)
+            self._remember(q_b, t_b, s_b)
+        # An end not checked yet (a new state of the planner) is checked with the first refinement's states,
+        # its slack guessed from the other end until then.
+        pending = 0 if s_a is None else 1 if s_b is None else -1
+        s_a = s_b if s_a is None else s_a
+        s_b = s_a if s_b is None else s_b
+        v_pair = np.append(self.speeds.window_m_s(t_a, t_b), 0.0)[self.pair_body]  # (n_pairs,) m/s
+        # The open stretches: their ends (fractions of the motion's time) and the slacks there.
+        u0, u1 = np.zeros(1), np.ones(1)
+        s0, s1 = s_a[None, :], s_b[None, :]
+        for _ in range(MAX_LEVELS):
+            need = self.law.travel(q_a, t_a, q_b, t_b, u0, u1) @ self.lever_arms_T
+            need += np.multiply.outer((u1 - u0) * dt, v_pair)
+            ratio = (need / (s0 + s1)).max(axis=1)  # > 1: the stretch is not yet known to be safe
+            open_ = ratio > 1.0
+            if pending >= 0:
+                open_[:] = True  # the first level (one stretch), with the end still to check
+            elif not open_.any():
+                return True
+            # Cut each open stretch into as many equal parts as its ends' slacks ask for (SPLIT_FACTOR more,
+            # so that one more level is rarely needed), and check the new points coarse to fine.
+            n = np.clip(np.ceil(SPLIT_FACTOR * ratio[open_]), 1, MAX_PIECES).astype(int)
+            u0, u1, s0, s1 = u0[open_], u1[open_], s0[open_], s1[open_]
+            owner = np.repeat(np.arange(len(n)), n - 1)
+            j = np.arange(len(owner)) - np.repeat(np.cumsum(n - 1) - (n - 1), n - 1) + 1
+            um = u0[owner] + (u1 - u0)[owner] * j / n[owner]
+            order = np.lexsort((owner, _RANK[n[owner], j]))
+            u_check = um[order] if pending < 0 else np.r_[float(pending), um[order]]
+            got = self.checker.slacks(self.law.positions(q_a, t_a, q_b, t_b, u_check), t_a + u_check * dt,
+                                      stop_below=keep)
+            if len(got) < len(u_check) or got[-1].min() < keep:
+                return False
+            if pending >= 0:  # the first level has one stretch: put the checked end's real slack in
+                real, got = got[0], got[1:]
+                self._remember(*((q_a, t_a) if pending == 0 else (q_b, t_b)), real)
+                s0, s1 = (real[None, :], s1) if pending == 0 else (s0, real[None, :])
+                pending = -1
+            # The new stretches: the nodes of each open one (its ends and new points) in order, pairwise.
+            base = np.cumsum(n + 1) - (n + 1)
+            last = base + n
+            nodes_u, nodes_s = np.empty(last[-1] + 1), np.empty((last[-1] + 1, s0.shape[1]))
+            nodes_u[base], nodes_u[last], nodes_s[base], nodes_s[last] = u0, u1, s0, s1
+            inner = base[owner] + j
+            nodes_u[inner[order]], nodes_s[inner[order]] = um[order], got
+            left = np.ones(len(nodes_u), dtype=bool)
+            left[last] = False
+            left = np.flatnonzero(left)
+            u0, u1, s0, s1 = nodes_u[left], nodes_u[left + 1], nodes_s[left], nodes_s[left + 1]
+        return False  # pragma: no cover - the depth guard (see MAX_LEVELS)
+
 
 def scenario_edge_checker(s: Scenario, checker: SceneChecker) -> EdgeChecker:
-    """The motion checks of scenario `s`: both arms' joint limits times `precontact.speed_scale`, lever arms
-    of its robot, and its scene's speed bound over the pre-contact phase."""
+    """The motion checks of scenario `s`: both arms' joint limits times `precontact.speed_scale`, and the
+    checker's pair lever arms and scene speed bounds."""
     lim, scale = s.robot.limits, s.precontact.speed_scale
     return EdgeChecker(checker, np.tile(lim.velocity_max_rad_s, 2) * scale,
-                       np.tile(lim.acceleration_max_rad_s2, 2) * scale, joint_lever_arms_m(checker.scene),
-                       env_speed_bound_m_s(s, checker.scene, s.phases.precontact_end_s))
+                       np.tile(lim.acceleration_max_rad_s2, 2) * scale)

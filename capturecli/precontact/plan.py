@@ -25,19 +25,21 @@ from capturecli.artifacts.precontact_plan import (
 )
 from capturecli.errors import StageFailed
 from capturecli.fileio import check_output_path
+from capturecli.precontact.arrival import ArrivalBlocked, blocked_arrival
 from capturecli.precontact.collision import SceneChecker
-from capturecli.precontact.edges import scenario_edge_checker
+from capturecli.precontact.deadline import Deadline
+from capturecli.precontact.edges import EdgeChecker, scenario_edge_checker
 from capturecli.precontact.pairs import PairPolicy
 from capturecli.precontact.planner import PlannerStats, plan_space_time
 from capturecli.precontact.postures import PrecontactPosture, precontact_posture
 from capturecli.precontact.recheck import RecheckReport, recheck
-from capturecli.precontact.resolution import check_margin_m
+from capturecli.precontact.resolution import DISTANCE_TOLERANCE_M, check_margin_m
 from capturecli.precontact.shortcut import rebalance_times, shortcut
 from capturecli.precontact.timing import (
     PEAK_ACCELERATION_FACTOR,
     PEAK_SPEED_FACTOR,
     JointSamples,
-    RestToRestTrajectory,
+    Trajectory,
 )
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import load_dual_arm, palm_placement
@@ -53,16 +55,30 @@ MAX_ATTEMPTS = 5
 ATTEMPT_SEED_STRIDE = 7919  # a prime: attempt k plans with seed + k * stride
 
 
+class PathPlan(NamedTuple):
+    """The timed path from the start to the posture: the trajectory, the planner's waypoints before
+    shortcutting, its statistics (of the attempt that succeeded), the attempts made, and the wall time (s)
+    and collision checks of everything that made the path (RRT-Connect, shortcutting, timing; all attempts)."""
+
+    trajectory: Trajectory
+    raw_waypoints: int
+    stats: PlannerStats
+    attempts: int
+    path_time_s: float
+    path_checks: int
+
+
 class PrecontactResult(NamedTuple):
     """Everything plan-precontact found: the sampled plan (the artifact's contract), the trajectory it samples,
     the posture, the palms' poses at the samples, the re-check and the planner's statistics."""
 
     plan: PrecontactPlan
-    trajectory: RestToRestTrajectory
+    trajectory: Trajectory
     posture: PrecontactPosture
     palms: PalmTrack
     recheck: RecheckReport
     stats: PlannerStats
+    path: PathPlan
 
 
 def plan_times(s: Scenario) -> Array:
@@ -97,85 +113,126 @@ def palm_track(s: Scenario, q_rad: Array, t_s: Array) -> PalmTrack:
     return PalmTrack(t_s, Poses(p["left"], R["left"]), Poses(p["right"], R["right"]))
 
 
-def plan_precontact(s: Scenario, *, timeout_s: float = 10.0, on_step: StepCallback | None = None
-                    ) -> PrecontactResult:
-    """Plan the pre-contact motion of scenario `s` (paper section II). Raises StageFailed on failure."""
+def _limits_text(v_max: Array, a_max: Array) -> str:
+    return (f"joint speeds up to {v_max.min():.3g}-{v_max.max():.3g} rad/s and accelerations up to "
+            f"{a_max.min():.3g}-{a_max.max():.3g} rad/s^2")
+
+
+def _impossible(s: Scenario, proof: ArrivalBlocked, v_max: Array, a_max: Array) -> StageFailed:
+    T = s.phases.precontact_end_s
+    gap = (f"{proof.distance_m:.4f} m apart" if proof.distance_m >= 0 else f"{-proof.distance_m:.4f} m deep")
+    return StageFailed(
+        f"impossible within the acceleration limits: at t = {proof.t_blocked_s:.2f} s the pre-contact posture is "
+        f"blocked ({proof.geom_a} and {proof.geom_b}, {gap}), and so is every configuration from which the arms "
+        f"could still arrive there at rest by T = {T:g} s, {proof.window_s:.2f} s later, with "
+        f"{_limits_text(v_max, a_max)} (each joint at most {proof.box_rad.min():.3g}-{proof.box_rad.max():.3g} rad "
+        f"away; proven over {proof.boxes} boxes of configurations). No planner and no --timeout can change "
+        "this: free the pre-contact posture earlier, or allow larger joint accelerations "
+        "(robot.limits.acceleration_max_rad_s2, precontact.speed_scale)."
+    )
+
+
+def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: Deadline,
+              on_step: StepCallback | None = None) -> PathPlan:
+    """RRT-Connect from (q0, 0) to (q_T, T), shortcuts and retiming, re-planned from derived seeds when the
+    result cannot be timed within the acceleration limits. Raises StageFailed (TimedOut on the deadline)."""
     step = on_step or (lambda _: None)
     cfg, lim = s.precontact, s.robot.limits
     T = s.phases.precontact_end_s
-    q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
-
-    step("collision model")
-    checker = SceneChecker(s)
-    _start_clear(checker, q0)
-    step("pre-contact posture")
-    posture = precontact_posture(s, load_dual_arm(s.robot), checker)
-
-    step("planning")
-    edges = scenario_edge_checker(s, checker)
     v_max, a_max = edges.v_max, edges.a_max
-    deadline = time.perf_counter() + timeout_s
-    trajectory, raw_waypoints, stats, attempts = None, 0, None, 0
-    # Raw planner edges are not held to the acceleration limit (see planner.py); a path whose shortcut
-    # and retiming still break it is re-planned from the next derived seed, deterministically.
+    edges.deadline = deadline.at
+    t0, checks0 = time.perf_counter(), edges.checker.checks
+    trajectory, raw_waypoints, stats, attempts, path, doing = None, 0, None, 0, None, "planning"
+    # Raw planner edges are held to the average speed only (see planner.py); a path whose shortcuts and
+    # retiming still break a limit is re-planned from the next derived seed, deterministically.
     while trajectory is None and attempts < MAX_ATTEMPTS:
         attempt_seed = s.seed + ATTEMPT_SEED_STRIDE * attempts
         attempts += 1
-        remaining = deadline - time.perf_counter()
-        if remaining <= 0.0:
-            break
+        doing = "planning (RRT-Connect)"
         path, stats = plan_space_time(
-            edges, q0, posture.q_rad, T, np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2),
-            planner_range=cfg.planner_range, time_weight=cfg.time_weight, timeout_s=remaining, seed=attempt_seed,
+            edges, q0, q_T, T, np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2),
+            planner_range=cfg.planner_range, time_weight=cfg.time_weight, timeout_s=max(deadline.remaining_s(), 0.0),
+            seed=attempt_seed,
         )
         if path is None:
             break
         raw_waypoints = len(path.t_s)
         step("shortcutting")
+        doing = "shortcutting and timing the planned path"
         path = shortcut(path, edges, cfg.shortcut_rounds, np.random.default_rng(attempt_seed))
-        path = rebalance_times(path, edges)
-        candidate = RestToRestTrajectory(path.t_s, path.q_rad)
+        candidate = edges.law.trajectory(path.t_s, path.q_rad)
+        if not candidate.within_limits(v_max, a_max):  # a raw segment is left that is too fast: retime
+            path = rebalance_times(path, edges)
+            candidate = edges.law.trajectory(path.t_s, path.q_rad)
+        if edges.expired:
+            break
         if candidate.within_limits(v_max, a_max):
             trajectory = candidate
-    if stats is None:
-        raise StageFailed(f"no time was left to plan within the timeout of {timeout_s:g} s (the posture search "
-                          "used it up); give a longer --timeout.")
+    assert stats is not None
     if trajectory is None:
-        if raw_waypoints == 0 or time.perf_counter() >= deadline:
-            raise StageFailed(
-                f"no collision-free motion to the pre-contact posture at T = {T:g} s was found within the "
-                f"timeout of {timeout_s:g} s ({stats.states} states, {stats.collision_checks} collision checks); "
-                "try a longer --timeout, or give the arms more room (obstacles, clearances, speed_scale)."
-            )
+        if path is None or edges.expired:
+            found = "a path, not yet shortened and timed" if path is not None else "no path yet"
+            raise deadline.timed_out(doing, f"attempt {attempts}: {stats.states} states, {stats.collision_checks} "
+                                            f"collision checks, {found}")
         raise StageFailed(
             f"none of {attempts} planned paths could be timed within the joint acceleration limits (a segment "
             "that neither a shortcut nor a retiming could fix); try another scenario seed or higher "
             "robot.limits.acceleration_max_rad_s2."
         )
+    return PathPlan(trajectory, raw_waypoints, stats, attempts, time.perf_counter() - t0,
+                    edges.checker.checks - checks0)
+
+
+def plan_precontact(s: Scenario, *, timeout_s: float = 10.0, on_step: StepCallback | None = None
+                    ) -> PrecontactResult:
+    """Plan the pre-contact motion of scenario `s` (paper section II). Raises StageFailed on failure (TimedOut
+    if the stage's timeout ran out, naming the step)."""
+    deadline = Deadline(timeout_s)
+    step = on_step or (lambda _: None)
+    cfg = s.precontact
+    T = s.phases.precontact_end_s
+    q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
+    lim = s.robot.limits
+
+    step("collision model")
+    checker = SceneChecker(s)
+    deadline.check("building the collision model")
+    _start_clear(checker, q0)
+    step("pre-contact posture")
+    posture = precontact_posture(s, load_dual_arm(s.robot), checker, deadline)
+    edges = scenario_edge_checker(s, checker)
+    proof = blocked_arrival(checker, edges.lever_arms_T, posture.q_rad, T, edges.v_max, edges.a_max,
+                            np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2))
+    if proof is not None:
+        raise _impossible(s, proof, edges.v_max, edges.a_max)
+
+    step("planning")
+    path = plan_path(s, edges, q0, posture.q_rad, deadline, on_step)
+    trajectory = path.trajectory
 
     step("re-check")
     t = plan_times(s)
     samples = trajectory.sample(t)
-    report = recheck(s, trajectory, checker.policy, cfg.recheck_rate_hz)
+    report = recheck(s, trajectory, checker.policy, cfg.recheck_rate_hz, deadline)
     if not report.ok:
         c = report.min_clearance
         raise StageFailed(
             f"the independent re-check of the planned trajectory failed: {report.collisions} samples in "
             f"collision and {report.below_clearance} closer than allowed (closest {c.distance_m:.4f} m between "
-            f"{c.geom_a} and {c.geom_b} at t = {c.t_s:.3f} s). This is a bug in capture's planner; please report it."
+            f"{c.geom_a} and {c.geom_b} at t = {c.t_s:.3f} s, which need {c.required_m:g} m). This is a bug in "
+            "capture's planner; please report it."
         )
     palms = palm_track(s, samples.q_rad, t)
-    summary = _summary(s, posture, raw_waypoints, trajectory, samples, v_max, a_max, report, stats, checker.policy)
-    summary["planning_attempts"] = attempts
+    summary = _summary(s, posture, path, samples, edges.v_max, edges.a_max, report, checker.policy)
     plan = PrecontactPlan(t, samples.q_rad, samples.qd_rad_s, samples.qdd_rad_s2, summary)
-    return PrecontactResult(plan, trajectory, posture, palms, report, stats)
+    return PrecontactResult(plan, trajectory, posture, palms, report, path.stats, path)
 
 
-def _summary(s: Scenario, posture: PrecontactPosture, raw_waypoints: int, trajectory: RestToRestTrajectory,
-             samples: JointSamples, v_max: Array, a_max: Array, report: RecheckReport, stats: PlannerStats,
-             policy: PairPolicy) -> dict[str, Any]:
+def _summary(s: Scenario, posture: PrecontactPosture, path: PathPlan, samples: JointSamples, v_max: Array,
+             a_max: Array, report: RecheckReport, policy: PairPolicy) -> dict[str, Any]:
     """The artifact's summary: the posture and grasp, clearances, the planner's statistics (JSON values)."""
     cfg = s.precontact
+    trajectory, stats = path.trajectory, path.stats
     dq = np.diff(trajectory.q_rad, axis=0)
     dt = np.diff(trajectory.t_s)[:, None]
     return {
@@ -199,6 +256,8 @@ def _summary(s: Scenario, posture: PrecontactPosture, raw_waypoints: int, trajec
         "object_clearance_m": cfg.object_clearance_m,
         "edge_resolution_m": cfg.edge_resolution_m,
         "check_margin_m": check_margin_m(cfg.clearance_m, cfg.edge_resolution_m),
+        "object_check_margin_m": check_margin_m(cfg.object_clearance_m, cfg.edge_resolution_m),
+        "distance_tolerance_m": DISTANCE_TOLERANCE_M,
         "checked_pairs": len(policy.checked),
         "structural_pairs": [[a, b, d] for a, b, d in policy.structural],
         "planning_time_s": stats.planning_time_s,
@@ -206,7 +265,10 @@ def _summary(s: Scenario, posture: PrecontactPosture, raw_waypoints: int, trajec
         "collision_checks": stats.collision_checks,
         "checks_per_s": stats.checks_per_s,
         "motions_checked": stats.motions_checked,
-        "waypoints_planned": raw_waypoints,
+        "path_time_s": path.path_time_s,
+        "path_collision_checks": path.path_checks,
+        "planning_attempts": path.attempts,
+        "waypoints_planned": path.raw_waypoints,
         "waypoint_times_s": trajectory.t_s.tolist(),
         "peak_speed_fraction": float(np.max(np.abs(samples.qd_rad_s) / v_max)),
         "peak_acceleration_fraction": float(np.max(np.abs(samples.qdd_rad_s2) / a_max)),

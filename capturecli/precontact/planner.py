@@ -2,17 +2,19 @@
 
 States are (q, t): the 12 joint angles of both arms and time. The start is (q_init, 0), the goal exactly
 (q_T, T). RRT-Connect grows one tree forward from the start and one backward from the goal; every motion
-goes through `EdgeChecker.motion_valid` (a directed MotionValidator: forward in time, per-joint speed
-limits, collision-free under the rest-to-rest quintic law). SpaceTimeStateSpace's own speed bound vMax
-(one scalar on the L2 norm of the average joint velocity; pairs it cannot connect are at infinite distance)
-is ||v_max|| / (15/8), the largest average L2 speed any motion within the per-joint limits can have: it
-prunes only neighbours the validator would reject. (The tighter min_j v_max_j / (15/8), which admits only
-speed-feasible neighbours but also drops some feasible ones, planned obstacles_crossing in a median 85 ms
-instead of 52 ms over 20 seeds.)
+goes through `EdgeChecker.motion_valid` (a directed MotionValidator: forward in time, within the joints'
+average speed limits, keeping every clearance at every instant under the time law). SpaceTimeStateSpace's
+own speed bound vMax (one scalar on the L2 norm of the average joint velocity; pairs it cannot connect are
+at infinite distance) is ||v_max||, the largest average L2 speed within the per-joint limits: it prunes only
+neighbours the validator would reject.
 
-Raw edges are checked without the acceleration limit: each of them starts and ends at rest, which no real
-motion through the tree's many short edges would do; the shortcutter (shortcut.py) re-checks what remains
-with it, and the final trajectory is verified against both limits.
+Raw edges are held to the average speed only, not to the time law's peak speed and acceleration: each of
+them starts and ends at rest, which the final motion through the tree's short edges does not do; the
+shortcutter and the retiming (shortcut.py) hold what they make to both limits, and the final trajectory is
+verified against both. (Holding raw edges to the quintic's peak speed, 15/8 of the average, made the trees
+grow slower: 275 motions instead of 30 for a plan of five_obstacles, seed 0.) Start and goal are checked
+before planning; every other state is checked by the first motion that reaches it (lazily, with that
+motion's first states).
 """
 
 from __future__ import annotations
@@ -26,7 +28,6 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from capturecli.precontact.edges import EdgeChecker
-from capturecli.precontact.timing import PEAK_SPEED_FACTOR
 from capturecli.spatial import Array
 
 
@@ -52,7 +53,10 @@ class _StateCheck(ob.StateValidityChecker):
         self._edges, self._n = edges, n
 
     def isValid(self, state: ob.State) -> bool:  # noqa: N802 - OMPL's name
-        return self._edges.checker.is_clear(np.array(state[0][0:self._n]), state[1].position)
+        # Lazy: every motion checks both of its ends (edges.py), so a state is checked with the first motion
+        # that reaches it, together with that motion's first states, in one pass. Start and goal are checked
+        # before planning.
+        return not self._edges.out_of_time()
 
 
 class _MotionCheck(ob.MotionValidator):
@@ -63,7 +67,7 @@ class _MotionCheck(ob.MotionValidator):
     def checkMotion(self, s1: ob.State, s2: ob.State) -> bool:  # noqa: N802 - OMPL's name
         n = self._n
         return self._edges.motion_valid(np.array(s1[0][0:n]), s1[1].position, np.array(s2[0][0:n]),
-                                        s2[1].position, acceleration=False)
+                                        s2[1].position, raw=True)
 
 
 def _set(state: ob.State, q: Array, t: float) -> None:
@@ -98,7 +102,7 @@ def plan_space_time(
         bounds.setLow(i, float(lower_rad[i]))
         bounds.setHigh(i, float(upper_rad[i]))
     joints.setBounds(bounds)
-    v_l2 = float(np.linalg.norm(edges.v_max)) / PEAK_SPEED_FACTOR
+    v_l2 = float(np.linalg.norm(edges.v_max))
     space = ob.SpaceTimeStateSpace(joints, v_l2, time_weight)
     space.setTimeBounds(0.0, float(t_goal_s))
     si = ob.SpaceInformation(space)

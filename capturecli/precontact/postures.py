@@ -27,6 +27,7 @@ from capturecli.spatial import Array
 
 if TYPE_CHECKING:
     from capturecli.precontact.collision import SceneChecker
+    from capturecli.precontact.deadline import Deadline
     from capturecli.scenario.models import Scenario
 
 TWO_PI = 2.0 * np.pi
@@ -50,6 +51,20 @@ class PrecontactPosture(NamedTuple):
     grasps: dict[str, PalmGrasp]
     T_world_object: pin.SE3
     candidates: dict[str, int]
+
+
+class PoseError(NamedTuple):
+    """How far a palm is from its target: position (m) and rotation angle (rad)."""
+
+    position_m: float
+    angle_rad: float
+
+
+def pose_error(reached: pin.SE3, target: pin.SE3) -> PoseError:
+    """The palm's position and orientation errors with respect to its target."""
+    rel = reached.inverse() * target
+    return PoseError(float(np.linalg.norm(target.translation - reached.translation)),
+                     float(np.linalg.norm(pin.log3(rel.rotation))))
 
 
 class _Solution(NamedTuple):
@@ -91,7 +106,7 @@ def shoulder_distance_m(arms: DualArm, arm: str, p_world_m: Array) -> float:
     return float(np.linalg.norm(p_world_m - data.oMi[arms.model.getJointId(f"{arm}_shoulder_pan")].translation))
 
 
-def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: float, best_error: float
+def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: float, best: PoseError | None
                  ) -> StageFailed:
     T = s.phases.precontact_end_s
     where = np.round(target.translation, 3).tolist()
@@ -99,8 +114,10 @@ def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: flo
         why = (f"its palm target {where} m is {dist:.2f} m from the shoulder, beyond the arm's reach of "
                f"{reach:.2f} m")
     else:
+        closest = ("" if best is None else f"; the closest IK solution leaves the palm {best.position_m:.3g} m and "
+                   f"{best.angle_rad:.3g} rad from it")
         why = (f"its palm target {where} m is {dist:.2f} m from the shoulder (reach {reach:.2f} m) but no "
-               f"IK solution within the joint limits reaches it (best pose error {best_error:.3g})")
+               f"IK solution within the joint limits reaches it{closest}")
     return StageFailed(
         f"the {arm} arm cannot reach its pre-contact posture at T = {T:g} s: {why}. The object will then be at "
         f"{np.round(object_placement_at(s, T).translation, 3).tolist()} m; move the arm bases, the object's "
@@ -108,8 +125,8 @@ def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: flo
     )
 
 
-def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Array, rng: np.random.Generator
-                   ) -> list[_Solution]:
+def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Array, rng: np.random.Generator,
+                   deadline: Deadline | None) -> list[_Solution]:
     cfg, lim = s.precontact, s.robot.limits
     lo, hi = np.asarray(lim.position_min_rad), np.asarray(lim.position_max_rad)
     sl = arms.q_slice[arm]
@@ -118,21 +135,27 @@ def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Arr
     reach = reach_bound_m(arms, arm)
     dist = shoulder_distance_m(arms, arm, targets[0][1].translation)  # the roll turns the palm in place
     if dist > reach:
-        raise _unreachable(s, arm, targets[0][1], dist, reach, np.inf)
+        raise _unreachable(s, arm, targets[0][1], dist, reach, None)
     seeds = [q0] + [rng.uniform(-np.pi, np.pi, 12) for _ in range(cfg.ik_seeds - 1)]
     found: list[_Solution] = []
-    best_error = np.inf
-    for roll, target in targets:
-        for seed in seeds:
+    best_error, best = np.inf, None
+    solves = len(targets) * len(seeds)
+    for i, (roll, target) in enumerate(targets):
+        for j, seed in enumerate(seeds):
+            if deadline is not None:
+                deadline.check("the pre-contact posture search",
+                               f"IK of the {arm} arm: {i * len(seeds) + j} of {solves} solves done")
             r = solve_palm_ik(arms, arm, target, seed, lim, tol=IK_TOL)
-            best_error = min(best_error, r.error)
+            if r.error < best_error:
+                best_error = r.error
+                best = pose_error(palm_placement(arms, arms.new_data(), r.q_rad, arm), target)
             if not r.converged:
                 continue
             q_arm = closest_turn(r.q_rad[sl], q0[sl], lo, hi)
             if not any(np.abs(q_arm - f.q_arm).max() < 1e-6 for f in found):
                 found.append(_Solution(q_arm, roll, float(np.linalg.norm(q_arm - q0[sl]))))
     if not found:
-        raise _unreachable(s, arm, targets[0][1], dist, reach, best_error)
+        raise _unreachable(s, arm, targets[0][1], dist, reach, best)
     return sorted(found, key=lambda f: f.distance_rad)
 
 
@@ -163,17 +186,20 @@ def _grasp(s: Scenario, arms: DualArm, arm: str, q: Array, roll: float, T_w_o: p
     return PalmGrasp(roll, T_o_p, reached)
 
 
-def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker) -> PrecontactPosture:
+def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, deadline: Deadline | None = None
+                       ) -> PrecontactPosture:
     """q_T for scenario `s`. Raises StageFailed naming the arm and distance if a palm target is out of reach,
-    or the closest colliding pair if every posture is in collision at T."""
+    or the closest colliding pair if every posture is in collision at T; TimedOut if `deadline` passes."""
     T = s.phases.precontact_end_s
     T_w_o = object_placement_at(s, T)
     q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
     rng = np.random.default_rng(s.seed)
-    sols = {arm: _arm_solutions(s, arms, arm, T_w_o, q0, rng) for arm in ARMS}
+    sols = {arm: _arm_solutions(s, arms, arm, T_w_o, q0, rng, deadline) for arm in ARMS}
     combos = sorted(((a, b) for a in sols["left"] for b in sols["right"]),
                     key=lambda ab: ab[0].distance_rad ** 2 + ab[1].distance_rad ** 2)
-    for left, right in combos:
+    for k, (left, right) in enumerate(combos):
+        if deadline is not None and k % 64 == 0:
+            deadline.check("the pre-contact posture search", f"{k} of {len(combos)} posture pairs checked at T")
         q = np.r_[left.q_arm, right.q_arm]
         if not checker.is_clear(q, T):
             continue

@@ -22,24 +22,26 @@ from capturecli.scenario.motion import Poses
 from capturecli.spatial import Array
 
 if TYPE_CHECKING:
-    from capturecli.precontact.timing import RestToRestTrajectory
+    from capturecli.precontact.deadline import Deadline
+    from capturecli.precontact.timing import Trajectory
     from capturecli.scenario.models import Scenario
     from capturecli.scenario.shapes import Shape
 
 
 class Clearance(NamedTuple):
-    """The smallest distance (m) found, between which geoms, when (s), and where: the midpoint of the two
-    nearest points, in the world (m)."""
+    """The smallest distance (m) found, between which geoms, when (s), where (the midpoint of the two nearest
+    points, in the world, m), and the clearance that pair requires (m)."""
 
     distance_m: float
     t_s: float
     geom_a: str
     geom_b: str
     p_world_m: tuple[float, float, float]
+    required_m: float
 
     def as_dict(self) -> dict[str, object]:
         return {"distance_m": self.distance_m, "t_s": self.t_s, "between": [self.geom_a, self.geom_b],
-                "point_world_m": list(self.p_world_m)}
+                "point_world_m": list(self.p_world_m), "required_m": self.required_m}
 
 
 class RecheckReport(NamedTuple):
@@ -115,12 +117,20 @@ class CoalScene:
         return np.array([gd.distanceResults[k].min_distance for k in range(len(self.pairs))])
 
 
-def recheck(s: Scenario, trajectory: RestToRestTrajectory, policy: PairPolicy, rate_hz: float) -> RecheckReport:
+RECHECK_BLOCK = 256  # samples between two looks at the deadline
+
+
+def recheck_times(t0_s: float, t1_s: float, rate_hz: float) -> Array:
+    """The re-check's instants: t0 + k / rate_hz before t1, then t1 itself (s)."""
+    t = t0_s + np.arange(int(np.ceil((t1_s - t0_s) * rate_hz - 1e-9))) / rate_hz
+    return np.append(t[t < t1_s - 1e-9], t1_s)
+
+
+def recheck(s: Scenario, trajectory: Trajectory, policy: PairPolicy, rate_hz: float,
+            deadline: Deadline | None = None) -> RecheckReport:
     """Distances of every policy pair at rate_hz over the trajectory (both ends included); `trajectory` may
-    be anything with `t_s` (its time span) and `sample(t).q_rad`."""
-    t0, T = float(trajectory.t_s[0]), float(trajectory.t_s[-1])
-    t = t0 + np.arange(int(np.ceil((T - t0) * rate_hz - 1e-9))) / rate_hz
-    t = np.append(t[t < T - 1e-9], T)
+    be anything with `t_s` (its time span) and `sample(t).q_rad`. Raises TimedOut if `deadline` passes."""
+    t = recheck_times(float(trajectory.t_s[0]), float(trajectory.t_s[-1]), rate_hz)
     cs = CoalScene(s, policy)
     poses = cs.scene_poses(t)
     is_object = [p.kind == "object" for p in policy.checked]
@@ -134,6 +144,8 @@ def recheck(s: Scenario, trajectory: RestToRestTrajectory, policy: PairPolicy, r
     best: list[tuple[float, float, int, Array]] = [(np.inf, 0.0, -1, np.zeros(3))] * 2
     collisions = below = 0
     for k in range(len(t)):
+        if deadline is not None and k % RECHECK_BLOCK == 0:
+            deadline.check("the re-check", f"{k} of {len(t)} samples at {rate_hz:g} Hz done")
         pin.forwardKinematics(cs.model, cs.data, q[k])
         hit = low = False
         for gi, gd in enumerate(groups):
@@ -152,9 +164,9 @@ def recheck(s: Scenario, trajectory: RestToRestTrajectory, policy: PairPolicy, r
 
     def clearance(b: tuple[float, float, int, Array]) -> Clearance:
         if b[2] < 0:
-            return Clearance(float("inf"), 0.0, "", "", (0.0, 0.0, 0.0))
+            return Clearance(float("inf"), 0.0, "", "", (0.0, 0.0, 0.0), 0.0)
         p = policy.checked[b[2]]
-        return Clearance(float(b[0]), b[1], p.geom_a, p.geom_b, tuple(float(x) for x in b[3]))
+        return Clearance(float(b[0]), b[1], p.geom_a, p.geom_b, tuple(float(x) for x in b[3]), p.clearance_m)
 
     overall = min(best, key=lambda b: b[0])
     return RecheckReport(len(t), rate_hz, clearance(overall), clearance(best[1]), collisions, below)

@@ -1,58 +1,57 @@
-"""How densely a motion must be checked: bounds on how fast any point of the robot and of the scene moves.
+"""How far a checked pair's distance can change between two states: the bounds that space the checks.
 
-A joint j turning by dq_j moves a point p by at most |dq_j| times p's distance from the joint's axis, and the
-contributions of several joints add up (triangle inequality): a joint-space step dq moves every robot point
-by at most sum_j |dq_j| r_j, with r_j the largest distance of any robot geometry from joint j's axis
-(`joint_lever_arms_m`). A scene body moves by at most its linear speed plus its angular speed times its
-bounding radius, per second (`env_speed_bound_m_s`).
+Distance is 1-Lipschitz in the displacement of either body's points, so between two states a pair's
+distance changes by at most how far the robot geom's points move plus how far the other body's points move.
 
-If no point moves by more than `resolution_m` relative to any other body between two consecutive checked
-states, and both states keep every pair at least `clearance + resolution_m / 2` apart, then at any instant
-in between the pair is still at least `clearance` apart: distance is 1-Lipschitz in the relative
-displacement, and each instant is within half a step of a checked state. That is why the checker inflates
-every required clearance by half the resolution, plus the collision pipeline's tolerance (`check_margin_m`).
+- The robot: turning joint j by dq_j moves a point by at most |dq_j| times its distance from j's axis, and
+  several joints add up (triangle inequality). `geom_lever_arms_m` bounds, for every robot geom g and joint j,
+  the distance of g's points from j's axis in every configuration (0 if j does not move g). For a pair of
+  robot geoms on one arm the joints upstream of both move them rigidly together and leave their distance
+  alone, so only the joints that move exactly one of them count (`pair_lever_arms_m`); for a pair across the
+  arms, every joint of either arm counts.
+- The scene: a body moves its points by at most its speed bound over the time between the states
+  (scene_speeds.py, local in time).
+
+The checker measures distances (collision.py); their error against exact geometry is measured (MuJoCo's
+convex pipeline with multi-contact CCD off: at most 0.001 mm, tests/precontact/test_collision.py), and every
+slack is reduced by `DISTANCE_TOLERANCE_M`, ten times that.
 """
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
+import mujoco
 import numpy as np
 
-from capturecli.scenario.env import object_twist_riding
-from capturecli.scenario.motion import Motion, WaypointMotion
 from capturecli.spatial import Array
 
 if TYPE_CHECKING:
+    from capturecli.precontact.pairs import PairPolicy
     from capturecli.robot.scene import MjScene
-    from capturecli.scenario.models import Scenario
 
-
-# MuJoCo's collision pipeline places contacts of cylinder pairs (the palm, the wrist's force sensor) up to
-# 0.06 mm farther apart than their true distance (measured against coal and mj_geomDistance on random
-# states, tests/precontact/test_collision.py); the margin carries this much more.
-PIPELINE_TOLERANCE_M = 1e-4
+# Measured: |MuJoCo - coal| <= 1e-6 m for every pair type of the checking model at distances up to 0.3 m
+# (tests/precontact/test_collision.py re-measures it); the slack of every checked distance gives up ten times it.
+DISTANCE_TOLERANCE_M = 1e-5
+SYMMETRY_TOL_M = 1e-9
 
 
 def check_margin_m(clearance_m: float, resolution_m: float) -> float:
-    """The distance a checked state must keep so that the motion between checks keeps `clearance_m`."""
-    return clearance_m + 0.5 * resolution_m + PIPELINE_TOLERANCE_M
+    """The distance every checked state keeps (clearance + resolution / 2 + the checker's tolerance), so that
+    motions whose checks are spaced by at most the resolution keep the clearance in between."""
+    return clearance_m + 0.5 * resolution_m + DISTANCE_TOLERANCE_M
 
 
-def joint_lever_arms_m(scene: MjScene) -> Array:
-    """r_j (12,) m: an upper bound, valid in every configuration, on the distance of any point of the robot's
-    geometry from the axis of joint j (robot joints left then right).
-
-    The distance from the joint's anchor to a geom point is at most the sum of the body offsets along the
-    chain from the joint's body down to the geom's body, plus the geom's offset and bounding radius."""
+def _upstream_joints(scene: MjScene) -> tuple[Array, Array]:
+    """For every geom g and robot joint i (left then right): whether joint i moves g (ngeom, 12) bool, and the
+    chain length from joint i's anchor to g's bounding sphere (ngeom, 12) m (0 where i does not move g)."""
     m = scene.model
     qpos_to_joint = {int(m.jnt_qposadr[j]): j for j in range(m.njnt)}
-    out = np.zeros(len(scene.robot_qpos))
+    moves = np.zeros((m.ngeom, len(scene.robot_qpos)), dtype=bool)
+    reach = np.zeros((m.ngeom, len(scene.robot_qpos)))
     for i, adr in enumerate(scene.robot_qpos):
         j = qpos_to_joint[int(adr)]
         body_j = int(m.jnt_bodyid[j])
-        best = 0.0
         for g in scene.robot_geoms:
             b = int(m.geom_bodyid[g])
             chain = 0.0
@@ -61,38 +60,70 @@ def joint_lever_arms_m(scene: MjScene) -> Array:
                 b = int(m.body_parentid[b])
             if b != body_j:
                 continue  # the geom does not move with joint j
-            reach = float(np.linalg.norm(m.jnt_pos[j])) + chain + float(np.linalg.norm(m.geom_pos[g]))
-            best = max(best, reach + float(m.geom_rbound[g]))
-        out[i] = best
+            moves[g, i] = True
+            reach[g, i] = (float(np.linalg.norm(m.jnt_pos[j])) + chain + float(np.linalg.norm(m.geom_pos[g]))
+                           + float(m.geom_rbound[g]))
+    return moves, reach
+
+
+def geom_lever_arms_m(scene: MjScene) -> Array:
+    """r (ngeom, 12) m: an upper bound, valid in every configuration, on the distance of any point of geom g
+    from the axis of robot joint i (left then right); 0 where joint i does not move geom g.
+
+    The distance from the joint's anchor to a geom point is at most the sum of the body offsets along the
+    chain from the joint's body down to the geom's body, plus the geom's offset and bounding radius."""
+    return _upstream_joints(scene)[1]
+
+
+def _symmetric_about(m: mujoco.MjModel, d: mujoco.MjData, g: int, anchor: Array, axis: Array) -> bool:
+    """Whether geom g (placed in d) is unchanged by rotations about the line (anchor, axis): a plane facing
+    along the axis, a sphere centred on it, a cylinder or capsule along it."""
+    x, z = d.geom_xpos[g], d.geom_xmat[g].reshape(3, 3)[:, 2]
+    on_axis = np.linalg.norm(np.cross(x - anchor, axis)) < SYMMETRY_TOL_M
+    along = np.linalg.norm(np.cross(z, axis)) < SYMMETRY_TOL_M
+    kind, G = int(m.geom_type[g]), mujoco.mjtGeom
+    if kind == int(G.mjGEOM_PLANE):
+        return bool(along)
+    if kind == int(G.mjGEOM_SPHERE):
+        return bool(on_axis)
+    if kind in (int(G.mjGEOM_CYLINDER), int(G.mjGEOM_CAPSULE)):
+        return bool(on_axis and along)
+    return False
+
+
+def pair_lever_arms_m(scene: MjScene, policy: PairPolicy) -> Array:
+    """L (n_pairs, 12) m: for every checked pair, |d distance| <= L @ |dq| + (scene motion) for a joint step dq.
+
+    A robot geom against the scene: its own lever arms. Two robot geoms: the joints that move exactly one
+    of them, with that one's lever arm (joints moving both keep their distance; see the module docstring).
+    A joint whose axis is fixed in the world (an arm's shoulder pan) does not change the distance to a fixed
+    geom that is symmetric about that axis (the floor, the arm's own pedestal and base): 0 there."""
+    m = scene.model
+    moves, reach = _upstream_joints(scene)
+    d = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, d)
+    qpos_to_joint = {int(m.jnt_qposadr[j]): j for j in range(m.njnt)}
+    joints = [qpos_to_joint[int(a)] for a in scene.robot_qpos]
+    fixed_axis = [i for i, j in enumerate(joints) if int(m.body_weldid[m.body_parentid[m.jnt_bodyid[j]]]) == 0]
+    moved_by_scenario = _scene_geoms(scene)
+    symmetric = {(g, i) for g in range(m.ngeom) if not moves[g].any() and g not in moved_by_scenario
+                 for i in fixed_axis if _symmetric_about(m, d, g, d.xanchor[joints[i]], d.xaxis[joints[i]])}
+    out = np.zeros((len(policy.checked), len(scene.robot_qpos)))
+    for k, p in enumerate(policy.checked):
+        a, b = m.geom(p.geom_a).id, m.geom(p.geom_b).id
+        if b not in scene.robot_geoms:
+            out[k] = reach[a]
+        else:
+            out[k] = np.where(moves[a] & ~moves[b], reach[a], 0.0) + np.where(moves[b] & ~moves[a], reach[b], 0.0)
+        for i in fixed_axis:
+            if (b, i) in symmetric:
+                out[k, i] = 0.0
     return out
 
 
-def env_speed_bound_m_s(s: Scenario, scene: MjScene, t_end_s: float) -> float:
-    """The fastest any point of the platform, the object or an obstacle moves during [0, t_end_s] (m/s).
-
-    Scenario motions have piecewise-constant velocities (static, constant velocity, waypoints), so their
-    twists at the control instants and at every waypoint segment's midpoint give the maximum."""
-    t = np.arange(0.0, t_end_s + 1e-9, min(s.controller.period_s, t_end_s / 10.0))
+def _scene_geoms(scene: MjScene) -> set[int]:
+    """Geoms that the scenario moves (the platform, the object, the obstacles): not fixed."""
     m = scene.model
-    bodies: list[tuple[Motion, float]] = [(s.platform.motion, float(m.geom_rbound[m.geom("platform").id]))]
-    for o in s.obstacles:
-        bodies.append((o.motion, float(m.geom_rbound[m.geom(f"obstacle_{o.name}").id])))
-    fastest = 0.0
-    for motion, radius in bodies:
-        times = t
-        if isinstance(motion, WaypointMotion):
-            w = np.array([p.t_s for p in motion.waypoints])
-            a, b = w[:-1], np.minimum(w[1:], t_end_s)
-            times = np.concatenate([t, 0.5 * (a + b)[a < t_end_s]])  # each segment's part within [0, t_end]
-        v, w_ang = motion.twist_at(times)
-        fastest = max(fastest, float(np.max(np.linalg.norm(v, axis=1) + np.linalg.norm(w_ang, axis=1) * radius)))
-    v, w_ang = object_twist_riding(s, t)
-    r_obj = float(m.geom_rbound[m.geom("object").id])
-    return max(fastest, float(np.max(np.linalg.norm(v, axis=1) + np.linalg.norm(w_ang, axis=1) * r_obj)))
-
-
-def sample_count(robot_travel_m: float, env_travel_m: float, resolution_m: float) -> int:
-    """Steps needed so that no point moves by more than resolution_m relative to another between checks,
-    given bounds on the robot's and the scene's travel over the whole motion."""
-    return max(1, math.ceil((robot_travel_m + env_travel_m) / resolution_m))
-
+    moved = {scene.platform_body, scene.object_body}
+    moved |= {int(b) for b in range(m.nbody) if m.body_mocapid[b] >= 0}
+    return {g for g in range(m.ngeom) if int(m.geom_bodyid[g]) in moved}

@@ -6,9 +6,10 @@ law of timing.py, checked densely against env(t)), so the result is exactly what
 
 - `shortcut`: a greedy pass (from each kept waypoint, jump to the latest waypoint it reaches directly),
   then random attempts to join two waypoints (seeded).
-- `rebalance_times`: move each interior waypoint's time so that its two segments need the same share of
-  the acceleration limit (peak acceleration scales as 1/dt^2, so the balanced split has
-  dt_1 / dt_2 = sqrt(c_1 / c_2)), falling back to smaller moves when the balanced one collides.
+- `rebalance_times`: move the time of each waypoint next to a segment that breaks a joint limit so that its
+  two segments use the same share of the speed and acceleration limits (the time law's `usage`), falling
+  back to smaller moves when the balanced one collides; only paths that break a limit after shortcutting
+  are retimed (plan.py).
 """
 
 from __future__ import annotations
@@ -17,17 +18,28 @@ import numpy as np
 
 from capturecli.precontact.edges import EdgeChecker
 from capturecli.precontact.planner import SpaceTimePath
-from capturecli.precontact.timing import PEAK_ACCELERATION_FACTOR
+
+BISECTIONS = 40  # of the balanced time: 2^-40 of the span
 
 
 def shortcut(path: SpaceTimePath, edges: EdgeChecker, rounds: int, rng: np.random.Generator) -> SpaceTimePath:
     """Drop waypoints the arms can skip (see the module docstring)."""
     t, q = path.t_s, path.q_rad
+    tried: set[tuple[int, int]] = set()  # waypoint pairs already found not to join (the check is deterministic)
+
+    def joins(i: int, j: int) -> bool:
+        if (i, j) in tried:
+            return False
+        ok = edges.motion_valid(q[i], t[i], q[j], t[j])
+        if not ok:
+            tried.add((i, j))
+        return ok
+
     keep = [0]
     i, m = 0, len(t)
     while i < m - 1:
         j = m - 1
-        while j > i + 1 and not edges.motion_valid(q[i], t[i], q[j], t[j]):
+        while j > i + 1 and not joins(i, j):
             j -= 1
         keep.append(j)
         i = j
@@ -38,28 +50,41 @@ def shortcut(path: SpaceTimePath, edges: EdgeChecker, rounds: int, rng: np.rando
         a, b = sorted(rng.choice(len(idx), size=2, replace=False))
         if b - a < 2:
             continue
-        i, j = idx[a], idx[b]
-        if edges.motion_valid(q[i], t[i], q[j], t[j]):
+        if joins(idx[a], idx[b]):
             idx = idx[: a + 1] + idx[b:]
     return SpaceTimePath(t[idx], q[idx])
 
 
-def _acceleration_need(dq_rad: np.ndarray, a_max_rad_s2: np.ndarray) -> float:
-    """c with peak |qdd_j| / a_max_j <= c / dt^2 for a rest-to-rest quintic over dq."""
-    return float(np.max(PEAK_ACCELERATION_FACTOR * np.abs(dq_rad) / a_max_rad_s2))
+def _balanced_time(edges: EdgeChecker, q_prev: np.ndarray, t_prev: float, q: np.ndarray, q_next: np.ndarray,
+                   t_next: float) -> float:
+    """The time of the middle waypoint that makes its two segments use the same share of the joint limits
+    (the usage of the first falls and of the second rises as the waypoint moves later: bisection)."""
+    law, v, a = edges.law, edges.v_max, edges.a_max
+    lo, hi = t_prev, t_next
+    for _ in range(BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        if law.usage(q_prev, t_prev, q, mid, v, a) > law.usage(q, mid, q_next, t_next, v, a):
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
 
 
 def rebalance_times(path: SpaceTimePath, edges: EdgeChecker, sweeps: int = 3) -> SpaceTimePath:
-    """Move interior waypoint times towards the acceleration-balanced split (see the module docstring)."""
+    """Move the times of the waypoints next to a segment that breaks a joint limit towards the limit-balanced
+    split, until no segment breaks one (see the module docstring)."""
     t, q = path.t_s.copy(), path.q_rad
+    law, v, a = edges.law, edges.v_max, edges.a_max
     for _ in range(sweeps):
+        over = [law.usage(q[i], t[i], q[i + 1], t[i + 1], v, a) > 1.0 for i in range(len(t) - 1)]
+        if not any(over):
+            break
         moved = False
         for i in range(1, len(t) - 1):
-            c1 = _acceleration_need(q[i] - q[i - 1], edges.a_max)
-            c2 = _acceleration_need(q[i + 1] - q[i], edges.a_max)
+            if not (over[i - 1] or over[i]):
+                continue
+            t_best = _balanced_time(edges, q[i - 1], t[i - 1], q[i], q[i + 1], t[i + 1])
             span = t[i + 1] - t[i - 1]
-            r = np.sqrt(c1 / c2) if c2 > 0.0 else np.inf
-            t_best = t[i - 1] + span * (r / (1.0 + r) if np.isfinite(r) else 1.0 - 1e-3)
             for w in (1.0, 0.5, 0.25):
                 t_new = t[i] + w * (t_best - t[i])
                 if abs(t_new - t[i]) < 1e-6 * span:
@@ -67,6 +92,7 @@ def rebalance_times(path: SpaceTimePath, edges: EdgeChecker, sweeps: int = 3) ->
                 if (edges.motion_valid(q[i - 1], t[i - 1], q[i], t_new)
                         and edges.motion_valid(q[i], t_new, q[i + 1], t[i + 1])):
                     t[i], moved = t_new, True
+                    over[i - 1] = over[i] = False
                     break
         if not moved:
             break

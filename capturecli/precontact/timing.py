@@ -1,10 +1,19 @@
-"""The time law of every motion the planner makes: rest-to-rest quintic segments between timed waypoints.
+"""The time law of every motion the planner makes, behind a small interface (`TimeLaw`), and the one used now:
+rest-to-rest quintic segments between timed waypoints.
 
-Between waypoints (t_a, q_a) and (t_b, q_b) the arms follow the straight joint-space segment with the
-fifth-order blend b(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = (t - t_a) / (t_b - t_a):
+A time law says how the arms move between two timed waypoints: whether a segment stays within the joint
+limits and how much of them it uses, where the arms are at fractions tau of it, how far each joint travels
+over a part of it (the motion checks space their states by that; edges.py), and the trajectory through a
+sequence of waypoints. A law that does not stop at the waypoints (e.g. one ending at the object's velocity)
+implements the same methods; `travel` then bounds each joint's path length, which is more than its net
+displacement.
+
+The rest-to-rest quintic: between waypoints (t_a, q_a) and (t_b, q_b) the arms follow the straight joint-space
+segment with the fifth-order blend b(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = (t - t_a) / (t_b - t_a):
 q(t) = q_a + b(tau) (q_b - q_a). Velocity and acceleration are zero at every waypoint, so a sequence of
-segments is twice continuously differentiable, and ends at rest. The planner checks each edge under exactly
-this law (not a linear one), so the trajectory it returns is the one that was checked.
+segments is twice continuously differentiable, and ends at rest. b is monotone, so joint j travels exactly
+|dq_j| (b(tau_1) - b(tau_0)) between tau_0 and tau_1. The planner checks each edge under exactly this law,
+so the trajectory it returns is the one that was checked.
 
 Peak rates of one segment, per joint: |qd| <= (15/8) |dq| / dt (b' peaks at tau = 1/2) and
 |qdd| <= (10 / sqrt 3) |dq| / dt^2 (b'' peaks at tau = (3 -+ sqrt 3) / 6).
@@ -12,7 +21,7 @@ Peak rates of one segment, per joint: |qd| <= (15/8) |dq| / dt (b' peaks at tau 
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
@@ -21,6 +30,16 @@ from capturecli.spatial import Array
 
 PEAK_SPEED_FACTOR = 15.0 / 8.0
 PEAK_ACCELERATION_FACTOR = 10.0 / np.sqrt(3.0)
+
+
+def segment_usage(dq_rad: Array, dt_s: float, v_max_rad_s: Array, a_max_rad_s2: Array) -> float:
+    """The largest fraction of a joint's speed or acceleration limit a rest-to-rest quintic segment moving by
+    dq_rad in dt_s uses (<= 1: within the limits)."""
+    if dt_s <= 0.0:
+        return np.inf
+    dq = np.abs(dq_rad)
+    return float(max(np.max(PEAK_SPEED_FACTOR * dq / (v_max_rad_s * dt_s)),
+                     np.max(PEAK_ACCELERATION_FACTOR * dq / (a_max_rad_s2 * dt_s * dt_s))))
 
 
 def segment_within_limits(dq_rad: Array, dt_s: float, v_max_rad_s: Array, a_max_rad_s2: Array) -> bool:
@@ -39,6 +58,39 @@ class JointSamples(NamedTuple):
     q_rad: Array
     qd_rad_s: Array
     qdd_rad_s2: Array
+
+
+class Trajectory(Protocol):
+    """Timed waypoints and the motion through them."""
+
+    t_s: Array
+    q_rad: Array
+
+    def sample(self, t_s: Array) -> JointSamples: ...
+
+    def within_limits(self, v_max_rad_s: Array, a_max_rad_s2: Array) -> bool: ...
+
+
+class TimeLaw(Protocol):
+    """How the arms move from (q_a, t_a) to (q_b, t_b); tau in [0, 1] is the fraction of the segment's time."""
+
+    def within_limits(self, q_a: Array, t_a: float, q_b: Array, t_b: float, v_max_rad_s: Array,
+                      a_max_rad_s2: Array) -> bool: ...
+
+    def usage(self, q_a: Array, t_a: float, q_b: Array, t_b: float, v_max_rad_s: Array,
+              a_max_rad_s2: Array) -> float:
+        """The largest fraction of a joint speed or acceleration limit the segment uses (<= 1: within)."""
+        ...
+
+    def positions(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau: Array) -> Array:
+        """Joint positions (n, 12) rad at fractions tau (n,)."""
+        ...
+
+    def travel(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau_0: Array, tau_1: Array) -> Array:
+        """(n, 12) rad: a bound on each joint's path length between fractions tau_0 (n,) and tau_1 (n,)."""
+        ...
+
+    def trajectory(self, t_s: Array, q_rad: Array) -> Trajectory: ...
 
 
 class RestToRestTrajectory(NamedTuple):
@@ -70,3 +122,29 @@ class RestToRestTrajectory(NamedTuple):
                                   v_max_rad_s, a_max_rad_s2)
             for i in range(len(self.t_s) - 1)
         )
+
+
+class RestToRestQuintic:
+    """The rest-to-rest quintic time law (the module docstring)."""
+
+    def within_limits(self, q_a: Array, t_a: float, q_b: Array, t_b: float, v_max_rad_s: Array,
+                      a_max_rad_s2: Array) -> bool:
+        return segment_within_limits(np.asarray(q_b) - np.asarray(q_a), t_b - t_a, v_max_rad_s, a_max_rad_s2)
+
+    def usage(self, q_a: Array, t_a: float, q_b: Array, t_b: float, v_max_rad_s: Array,
+              a_max_rad_s2: Array) -> float:
+        return segment_usage(np.asarray(q_b) - np.asarray(q_a), t_b - t_a, v_max_rad_s, a_max_rad_s2)
+
+    def positions(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau: Array) -> Array:
+        q_a = np.asarray(q_a)
+        return q_a[None, :] + quintic_blend(tau)[:, None] * (np.asarray(q_b) - q_a)[None, :]
+
+    def travel(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau_0: Array, tau_1: Array) -> Array:
+        dq = np.abs(np.asarray(q_b) - np.asarray(q_a))
+        return (quintic_blend(tau_1) - quintic_blend(tau_0))[:, None] * dq[None, :]
+
+    def trajectory(self, t_s: Array, q_rad: Array) -> RestToRestTrajectory:
+        return RestToRestTrajectory(np.asarray(t_s, dtype=float), np.asarray(q_rad, dtype=float))
+
+
+REST_TO_REST = RestToRestQuintic()

@@ -9,6 +9,8 @@ from capturecli.precontact.plan import PrecontactResult, plan_precontact
 from capturecli.scenario import Scenario, load_scenario
 from tests.helpers import SCENARIOS
 
+PLAN_TIMEOUT_S = 120.0  # the whole stage; generous so that a loaded machine does not fail the tests
+
 
 @pytest.fixture(scope="session")
 def obstacle_scenario() -> Scenario:
@@ -17,9 +19,9 @@ def obstacle_scenario() -> Scenario:
 
 @pytest.fixture(scope="session")
 def planned_default(default_scenario: Scenario) -> PrecontactResult:
-    return plan_precontact(default_scenario)
+    return plan_precontact(default_scenario, timeout_s=PLAN_TIMEOUT_S)
 
 
 @pytest.fixture(scope="session")
 def planned_obstacles(obstacle_scenario: Scenario) -> PrecontactResult:
-    return plan_precontact(obstacle_scenario)
+    return plan_precontact(obstacle_scenario, timeout_s=PLAN_TIMEOUT_S)

@@ -1,8 +1,13 @@
-"""The planner's MuJoCo checker against pinocchio + coal: the same verdict on random states, the same
-distances for the pairs it reports, and a start in collision named by its pair."""
+"""The planner's MuJoCo checker against pinocchio + coal: its distances are exact within the tolerance the
+resolution argument uses (measured here, every pair type, up to the look-ahead), with MuJoCo's multi-contact
+CCD (which it switches off) they are not; the same verdict on random states; the scene where env(t) puts it
+(also when the platform turns); a start in collision named by its pair and both distances."""
 
 from __future__ import annotations
 
+import collections
+
+import mujoco
 import numpy as np
 import pytest
 
@@ -10,7 +15,13 @@ from capturecli.errors import StageFailed
 from capturecli.precontact.collision import SceneChecker
 from capturecli.precontact.plan import plan_precontact
 from capturecli.precontact.recheck import CoalScene
-from capturecli.precontact.resolution import PIPELINE_TOLERANCE_M, check_margin_m
+from capturecli.precontact.resolution import DISTANCE_TOLERANCE_M, check_margin_m
+from capturecli.precontact.scene_track import SceneTrack
+from capturecli.robot.scene import build_scene, set_env, set_robot
+from capturecli.scenario import load_scenario
+from capturecli.scenario.env import object_pose_riding
+from capturecli.spatial import quat_wxyz_from_rotation
+from tests.helpers import SCENARIOS
 from tests.precontact.helpers import START_BLOCKER, with_obstacles
 
 RNG = np.random.default_rng(11)
@@ -21,26 +32,100 @@ def checker(obstacle_scenario) -> SceneChecker:
     return SceneChecker(obstacle_scenario)
 
 
-def _states(s, n: int) -> tuple[np.ndarray, np.ndarray]:
+def _states(s, n: int, scale: float = 1.2) -> tuple[np.ndarray, np.ndarray]:
     """Random states around the arms' working region: start posture plus large joint noise, random times."""
     q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
-    return q0 + RNG.normal(scale=1.2, size=(n, 12)), RNG.uniform(0.0, s.phases.precontact_end_s, n)
+    return q0 + RNG.normal(scale=scale, size=(n, 12)), RNG.uniform(0.0, s.phases.precontact_end_s, n)
 
 
-def test_mujoco_verdict_matches_coal_distances(obstacle_scenario, checker) -> None:
+def _type_of(m: mujoco.MjModel, name: str) -> str:
+    return mujoco.mjtGeom(m.geom_type[m.geom(name).id]).name[len("mjGEOM_"):]
+
+
+def test_distances_are_exact_within_the_tolerance_for_every_pair_type(obstacle_scenario, checker) -> None:
+    """The measurement the resolution argument rests on: for every pair MuJoCo reports (within the look-ahead)
+    its distance is coal's within a fifth of DISTANCE_TOLERANCE_M, and every slack of a pair apart is a lower
+    bound on its true slack (the pairs beyond the look-ahead included). Where a pair overlaps, MuJoCo's depth is
+    never deeper than coal's (the arrival proof, arrival.py, takes the slack plus the tolerance as an upper
+    bound)."""
+    s = obstacle_scenario
+    coal_scene = CoalScene(s, checker.policy)
+    m = checker.model
+    kinds = [(_type_of(m, p.geom_a), _type_of(m, p.geom_b)) for p in checker.policy.checked]
+    worst: dict[tuple[str, str], float] = collections.defaultdict(float)
+    seen: collections.Counter[tuple[str, str]] = collections.Counter()
+    q, t = _states(s, 250)
+    slacks = checker.slacks(q, t)
+    for k in range(len(t)):
+        true_slack = coal_scene.pair_distances(q[k], t[k]) - checker.clearance_m
+        apart = true_slack > -checker.clearance_m
+        assert np.all(slacks[k][apart] <= true_slack[apart] + 1e-9)  # a lower bound, near pairs and far ones
+        assert np.all(slacks[k][~apart] + 2 * checker.tolerance_m >= true_slack[~apart])  # overlaps: not deeper
+        reported = (slacks[k] < checker.far_slack_m) & apart
+        for p in np.flatnonzero(reported):
+            err = abs(slacks[k, p] + checker.tolerance_m - true_slack[p])
+            worst[kinds[p]] = max(worst[kinds[p]], err)
+            seen[kinds[p]] += 1
+    assert {("CAPSULE", "CYLINDER"), ("CYLINDER", "BOX"), ("CYLINDER", "CYLINDER"), ("CAPSULE", "BOX"),
+            ("CAPSULE", "CAPSULE"), ("CYLINDER", "PLANE")} <= set(seen)
+    assert max(worst.values()) < 0.2 * DISTANCE_TOLERANCE_M, dict(worst)  # measured: 1.1e-6 m, cylinders
+
+
+def test_multi_contact_ccd_would_misplace_cylinder_distances(obstacle_scenario, checker) -> None:
+    """Why the checker switches MuJoCo's multi-contact CCD off: with it, cylinder pairs (the palm plate, the
+    force sensor, the bases) report distances up to millimetres too large within the look-ahead (and up to
+    0.13 m with a 0.3 m look-ahead on every pair)."""
+    s = obstacle_scenario
+    coal_scene = CoalScene(s, checker.policy)
+    m, d = checker.model, checker.scene.new_data()
+    index = {(p.geom_a, p.geom_b): k for k, p in enumerate(checker.policy.checked)}
+    m.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
+    try:
+        worst = 0.0
+        q, t = _states(s, 60)
+        for qi, ti in zip(q, t, strict=True):
+            set_robot(checker.scene, d, qi)
+            set_env(checker.scene, d, s, float(ti))
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_collision(m, d)
+            true = coal_scene.pair_distances(qi, ti)
+            best: dict[int, float] = {}
+            for c in d.contact[: d.ncon]:
+                a, b = m.geom(c.geom1).name, m.geom(c.geom2).name
+                k = index.get((a, b), index.get((b, a)))
+                best[k] = min(best.get(k, np.inf), c.dist)
+            worst = max([worst] + [best[k] - true[k] for k in best if true[k] > 0.0])
+    finally:
+        m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
+    assert worst > 20 * DISTANCE_TOLERANCE_M  # measured: about 1 mm over these 60 states
+
+
+def test_verdict_matches_coal_distances(obstacle_scenario, checker) -> None:
     s = obstacle_scenario
     coal_scene = CoalScene(s, checker.policy)
     margin = np.array([check_margin_m(p.clearance_m, s.precontact.edge_resolution_m) for p in checker.policy.checked])
-    q, t = _states(s, 400)
+    q, t = _states(s, 300)
     clear = blocked = 0
     for qi, ti in zip(q, t, strict=True):
         slack = np.min(coal_scene.pair_distances(qi, ti) - margin)
-        if abs(slack) < PIPELINE_TOLERANCE_M:
-            continue  # on the boundary, within the libraries' tolerances
+        if abs(slack) < DISTANCE_TOLERANCE_M:
+            continue  # on the boundary, within the tolerance
         assert checker.is_clear(qi, ti) == (slack > 0.0), (qi, ti, slack)
         clear += slack > 0.0
         blocked += slack < 0.0
-    assert clear > 40 and blocked > 40  # both verdicts were exercised
+    assert clear > 30 and blocked > 30  # both verdicts were exercised
+
+
+def test_many_states_at_once_are_the_states_one_by_one(obstacle_scenario, checker) -> None:
+    q, t = _states(obstacle_scenario, 12, scale=0.8)
+    batch = checker.slacks(q, t)
+    one_by_one = np.stack([checker.slack(qi, ti) for qi, ti in zip(q, t, strict=True)])
+    np.testing.assert_array_equal(batch, one_by_one)
+    assert np.any(batch < checker.far_slack_m)  # some pairs were near
+    # stop_below: stops at the first state below, and returns the rows up to it
+    first = int(np.argmax(batch.min(axis=1) < 0.05))
+    if batch.min(axis=1)[first] < 0.05:
+        np.testing.assert_array_equal(checker.slacks(q, t, stop_below=0.05), batch[: first + 1])
 
 
 def test_reported_contacts_have_coal_distances(obstacle_scenario, checker) -> None:
@@ -52,19 +137,53 @@ def test_reported_contacts_have_coal_distances(obstacle_scenario, checker) -> No
     for qi, ti in zip(q, t, strict=True):
         d = coal_scene.pair_distances(qi, ti)
         for c in checker.contacts(qi, ti):
-            k = index.get((c.geom_a, c.geom_b), index.get((c.geom_b, c.geom_a)))
-            assert k is not None, c
+            k = index[(c.geom_a, c.geom_b)]
             assert c.distance_m < c.margin_m and d[k] < c.margin_m + 1e-5
-            if c.distance_m >= 0.0:  # apart: both give the distance (MuJoCo's cylinder contacts within 0.1 mm)
-                assert abs(d[k] - c.distance_m) < PIPELINE_TOLERANCE_M, (c, d[k])
+            assert c.clearance_m == checker.policy.checked[k].clearance_m
+            if c.distance_m >= 0.0:  # apart: both give the distance
+                assert abs(d[k] - c.distance_m) < DISTANCE_TOLERANCE_M, (c, d[k])
                 seen += 1
             else:  # overlapping: depths are defined differently (contact points vs EPA); signs agree
                 assert d[k] < 1e-5, (c, d[k])
-    assert seen > 20
+    assert seen > 10
+
+
+@pytest.mark.parametrize("variant", ["obstacles", "turning"])
+def test_the_scene_is_where_env_puts_it(obstacle_scenario, variant) -> None:
+    s = obstacle_scenario if variant == "obstacles" else load_scenario(SCENARIOS / "turning_platform.yaml")
+    track = SceneTrack(s, s.phases.postcontact_end_s)
+    t = np.r_[0.0, RNG.uniform(0.0, s.phases.precontact_end_s, 50), [w.t_s for o in s.obstacles
+                                                                         if o.motion.type == "waypoints"
+                                                                         for w in o.motion.waypoints]]
+    t = t[t <= s.phases.postcontact_end_s]
+    p = track.positions(t)
+    truth = [s.platform.motion.pose_at(t), object_pose_riding(s, t)] + [o.motion.pose_at(t) for o in s.obstacles]
+    for b, (pos, R) in enumerate(truth):
+        np.testing.assert_allclose(p[:, b], pos, atol=1e-12)
+        if b in track.turning:
+            q = track.turning_quats(t)[:, track.turning.index(b)]
+            np.testing.assert_allclose(np.abs(np.sum(q * quat_wxyz_from_rotation(R), axis=1)), 1.0, atol=1e-12)
+        else:
+            np.testing.assert_allclose(np.abs(quat_wxyz_from_rotation(R) @ track.quat_wxyz[b]), 1.0, atol=1e-12)
+    assert (variant == "turning") == (track.turning == [0, 1])
 
 
 def test_start_in_collision_names_the_pair(default_scenario) -> None:
     s = with_obstacles(default_scenario, START_BLOCKER)
     with pytest.raises(StageFailed, match=r"start configuration .* in collision at t = 0: right_upper_arm_link_c1 "
-                                          r"and obstacle_start_blocker \(0\.0500 m deep"):
+                                          r"and obstacle_start_blocker \(0\.0500 m deep; the pair needs 0\.01 m, "
+                                          r"the check keeps 0\.0150 m\)"):
         plan_precontact(s)
+
+
+def test_checker_model_matches_the_scene(obstacle_scenario, checker) -> None:
+    """The checking model's geometry is the scene's: same geoms, poses at a random state."""
+    s = obstacle_scenario
+    scene = build_scene(s)
+    d = scene.new_data()
+    q, t = _states(s, 1)
+    set_robot(scene, d, q[0])
+    set_env(scene, d, s, float(t[0]))
+    mujoco.mj_kinematics(scene.model, d)
+    checker.slack(q[0], float(t[0]))
+    np.testing.assert_allclose(checker.data.geom_xpos, d.geom_xpos, atol=1e-12)

@@ -1,6 +1,7 @@
 """plan_precontact end to end, on the default and the obstacle scenarios: the trajectory contract, the joint
 limits (checked on finite differences too), a third collision check with MuJoCo's distance function, the
-obstacle scenario's straight line colliding, determinism, and the no-path-in-time failure."""
+obstacle scenario's straight line colliding, determinism, the timeout; and on the shipped planning cases
+(waiting for a wall to leave, a gate, a narrow gap, a turning platform)."""
 
 from __future__ import annotations
 
@@ -15,7 +16,10 @@ from capturecli.precontact.plan import plan_precontact
 from capturecli.precontact.recheck import recheck
 from capturecli.precontact.timing import JointSamples, RestToRestTrajectory
 from capturecli.robot.scene import build_scene, set_env, set_robot
+from capturecli.scenario import load_scenario
 from capturecli.scenario.env import object_pose_riding
+from tests.helpers import SCENARIOS
+from tests.precontact.conftest import PLAN_TIMEOUT_S
 
 CASES = ["planned_default", "planned_obstacles"]
 
@@ -104,17 +108,18 @@ def test_the_obstacle_scenarios_straight_line_collides(obstacle_scenario, planne
 
 
 def test_same_seed_same_plan_other_seed_other_plan(obstacle_scenario, planned_obstacles) -> None:
-    again = plan_precontact(obstacle_scenario)
+    again = plan_precontact(obstacle_scenario, timeout_s=PLAN_TIMEOUT_S)
     np.testing.assert_array_equal(again.plan.q_rad, planned_obstacles.plan.q_rad)
     assert again.plan.summary["waypoint_times_s"] == planned_obstacles.plan.summary["waypoint_times_s"]
-    other = plan_precontact(obstacle_scenario.model_copy(update={"seed": 7}))
+    other = plan_precontact(obstacle_scenario.model_copy(update={"seed": 7}), timeout_s=PLAN_TIMEOUT_S)
     assert not np.array_equal(other.plan.q_rad, planned_obstacles.plan.q_rad)
     np.testing.assert_allclose(other.plan.q_rad[-1], planned_obstacles.plan.q_rad[-1], atol=1e-6)  # same posture
     assert other.recheck.ok
 
 
-def test_no_path_within_the_timeout_fails(obstacle_scenario) -> None:
-    with pytest.raises(StageFailed, match=r"no collision-free motion .* within the timeout of 0\.0001 s"):
+def test_a_stage_out_of_time_says_so(obstacle_scenario) -> None:
+    with pytest.raises(StageFailed, match=r"the timeout of 0\.0001 s \(--timeout\) ran out during building the "
+                                          r"collision model; give a longer --timeout"):
         plan_precontact(obstacle_scenario, timeout_s=1e-4)
 
 
@@ -123,7 +128,35 @@ def test_summary_records_the_grasp_and_the_planner(planned_obstacles) -> None:
     for arm in ("left", "right"):
         assert set(sm["palm_in_object"][arm]) == {"position_m", "quat_wxyz"}
         assert isinstance(sm["palm_roll_rad"][arm], float)
-    for key in ("planning_time_s", "states", "collision_checks", "checks_per_s", "seed", "min_clearance_at"):
+    for key in ("planning_time_s", "states", "collision_checks", "checks_per_s", "seed", "min_clearance_at",
+                "path_time_s", "path_collision_checks", "planning_attempts", "distance_tolerance_m"):
         assert key in sm
-    assert sm["collision_checks"] > 1000 and sm["states"] >= 2
+    assert sm["collision_checks"] > 20 and sm["states"] >= 2
+    assert sm["path_collision_checks"] >= sm["collision_checks"] and sm["path_time_s"] >= sm["planning_time_s"]
+    assert sm["min_clearance_at"]["required_m"] in (sm["clearance_m"], sm["object_clearance_m"])
+    assert sm["min_object_clearance_at"]["required_m"] == sm["object_clearance_m"]
     np.testing.assert_allclose(planned_obstacles.palms.left.p_world_m[-1], sm["palm_targets"]["left"]["position_m"])
+
+
+@pytest.fixture(scope="module", params=["obstacles_wall_leaves", "obstacles_gate", "obstacles_narrow_gap",
+                                        "turning_platform"])
+def shipped_case(request):
+    s = load_scenario(SCENARIOS / f"{request.param}.yaml")
+    return request.param, s, plan_precontact(s, timeout_s=PLAN_TIMEOUT_S)
+
+
+def test_the_shipped_planning_cases_plan_clear_motions(shipped_case) -> None:
+    name, s, r = shipped_case
+    assert r.recheck.ok and r.plan.t_s[-1] == s.phases.precontact_end_s
+    assert r.recheck.min_clearance.distance_m >= s.precontact.clearance_m
+    assert r.recheck.min_object_clearance.distance_m >= s.precontact.object_clearance_m
+    assert r.plan.summary["peak_acceleration_fraction"] <= 1.0 and r.plan.summary["peak_speed_fraction"] <= 1.0
+    if name == "obstacles_wall_leaves":
+        # The wall (y = 0.28-0.32 m) stands until 5 s: both palms wait behind it, then reach the box in time.
+        before = r.palms.t_s <= 5.0
+        for track in (r.palms.left, r.palms.right):
+            assert np.all(track.p_world_m[before, 1] < 0.28 - s.precontact.clearance_m)
+            assert track.p_world_m[-1, 1] == pytest.approx(0.45, abs=1e-6)
+    if name == "obstacles_narrow_gap":
+        # The left forearm crosses the wall's plane (y = 0.3 m) through the slot at T.
+        assert -0.477 - 0.117 < r.palms.left.p_world_m[-1, 0] < 0.0

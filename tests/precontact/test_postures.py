@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
+import yaml
 
 from capturecli.errors import StageFailed
 from capturecli.precontact.collision import SceneChecker
@@ -18,7 +19,7 @@ from capturecli.precontact.recheck import CoalScene
 from capturecli.robot.grasp import contact_frame, palm_in_world
 from capturecli.robot.model import load_dual_arm, palm_placement
 from capturecli.robot.scene import build_scene
-from capturecli.scenario import load_scenario
+from capturecli.scenario import load_scenario, scenario_from_text
 from tests.helpers import SCENARIOS
 from tests.precontact.helpers import GOAL_BLOCKER, with_obstacles
 
@@ -92,3 +93,20 @@ def test_an_obstacle_on_the_goal_posture_fails_naming_it(default_scenario) -> No
     with pytest.raises(StageFailed, match=r"every pre-contact posture is in collision at T = 10 s .* "
                                           r"obstacle_goal_blocker"):
         precontact_posture(s, load_dual_arm(s.robot), SceneChecker(s))
+
+
+def test_a_target_within_the_bound_but_out_of_ik_reach_says_how_far_in_units(default_scenario) -> None:
+    """The box 1.06 m further left: the left palm's target is 1.15 m from the shoulder, within the reach
+    bound (1.29 m) but beyond what the arm reaches; the message gives the closest IK pose's errors in m and rad."""
+    data = default_scenario.model_dump(mode="json")
+    for body in (data["object"]["pose"], data["platform"]["motion"]["pose"]):
+        body["position_m"][0] -= 1.233
+    s = scenario_from_text(yaml.safe_dump(data), "<far box>")
+    with pytest.raises(StageFailed) as err:
+        precontact_posture(s, load_dual_arm(s.robot), SceneChecker(s))
+    found = re.search(r"the left arm cannot reach .* is (\d\.\d\d) m from the shoulder \(reach 1\.29 m\) but no IK "
+                      r"solution within the joint limits reaches it; the closest IK solution leaves the palm "
+                      r"(\d+\.\d+) m and (\d+\.\d+) rad from it", err.value.message)
+    assert found, err.value.message
+    assert float(found.group(1)) == pytest.approx(1.15, abs=0.01)
+    assert 0.05 < float(found.group(2)) < 0.5 and float(found.group(3)) < np.pi

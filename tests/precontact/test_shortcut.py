@@ -4,10 +4,11 @@ increasing with the ends fixed, every resulting segment valid, and the accelerat
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from capturecli.precontact.planner import SpaceTimePath
 from capturecli.precontact.shortcut import rebalance_times, shortcut
-from capturecli.precontact.timing import PEAK_ACCELERATION_FACTOR
+from capturecli.precontact.timing import RestToRestTrajectory
 from tests.precontact.helpers import edge_checker, q_init
 
 
@@ -39,19 +40,37 @@ def test_shortcut_keeps_what_the_obstacles_need(obstacle_scenario, planned_obsta
     assert not edges.motion_valid(q[0], t[0], q[-1], t[-1])  # and the direct one is blocked
 
 
-def test_rebalance_splits_time_by_the_acceleration_need(default_scenario) -> None:
+def _sampled_usage(q_a: np.ndarray, q_b: np.ndarray, t_a: float, t_b: float, v: np.ndarray, a: np.ndarray) -> float:
+    """The largest fraction of a limit the segment uses, from samples of its velocity and acceleration."""
+    s = RestToRestTrajectory(np.array([t_a, t_b]), np.stack([q_a, q_b])).sample(np.linspace(t_a, t_b, 20_001))
+    return float(max(np.max(np.abs(s.qd_rad_s) / v), np.max(np.abs(s.qdd_rad_s2) / a)))
+
+
+@pytest.mark.parametrize(("move", "span"), [(0.9, 6.0), (0.9, 2.2)])
+def test_rebalance_splits_time_by_the_share_of_the_limits(default_scenario, move, span) -> None:
+    """A long move of the left pan, then a short way back, its first segment far too fast: retimed so that
+    both segments use the same share of the limits (sampled: speed-bound over 6 s, acceleration-bound over
+    2.2 s), within them, the ends fixed."""
     s = default_scenario
     edges = edge_checker(s)
     q0 = q_init(s)
     q = np.stack([q0, q0, q0])
-    q[1, 0] += 0.9  # a long move of the left pan, then a short way back
-    q[2, 0] += 0.6
-    path = SpaceTimePath(np.array([0.0, 0.5, 6.0]), q)  # the first segment is far too fast
-    assert not edges.motion_valid(q[0], 0.0, q[1], 0.5)
+    q[1, 0] += move
+    q[2, 0] += move - 0.3
+    path = SpaceTimePath(np.array([0.0, 0.1 * span, span]), q)
+    assert not edges.motion_valid(q[0], 0.0, q[1], 0.1 * span)
     out = rebalance_times(path, edges)
-    c1 = PEAK_ACCELERATION_FACTOR * 0.9 / edges.a_max[0]
-    c2 = PEAK_ACCELERATION_FACTOR * 0.3 / edges.a_max[0]
-    ratio = np.sqrt(c1 / c2)
-    assert abs(out.t_s[1] - 6.0 * ratio / (1.0 + ratio)) < 1e-9
-    assert out.t_s[0] == 0.0 and out.t_s[2] == 6.0
-    assert edges.motion_valid(q[0], 0.0, q[1], out.t_s[1]) and edges.motion_valid(q[1], out.t_s[1], q[2], 6.0)
+    assert out.t_s[0] == 0.0 and out.t_s[2] == span
+    u1 = _sampled_usage(q[0], q[1], 0.0, out.t_s[1], edges.v_max, edges.a_max)
+    u2 = _sampled_usage(q[1], q[2], out.t_s[1], span, edges.v_max, edges.a_max)
+    assert u1 == pytest.approx(u2, rel=1e-4) and u1 <= 1.0
+    assert edges.motion_valid(q[0], 0.0, q[1], out.t_s[1]) and edges.motion_valid(q[1], out.t_s[1], q[2], span)
+
+
+def test_rebalance_leaves_a_path_within_the_limits_alone(default_scenario) -> None:
+    s = default_scenario
+    edges = edge_checker(s)
+    q0 = q_init(s)
+    q = np.stack([q0, q0 + 0.1, q0])
+    path = SpaceTimePath(np.array([0.0, 1.0, 6.0]), q)  # slow enough, though not balanced
+    assert np.array_equal(rebalance_times(path, edges).t_s, path.t_s)

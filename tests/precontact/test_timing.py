@@ -4,12 +4,14 @@ test at its boundary, and rest at every waypoint."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from capturecli.interpolation import quintic_blend
 from capturecli.interpolation import quintic_blend_rates as blend_rates
 from capturecli.precontact.timing import (
     PEAK_ACCELERATION_FACTOR,
     PEAK_SPEED_FACTOR,
+    REST_TO_REST,
     RestToRestTrajectory,
     segment_within_limits,
 )
@@ -68,3 +70,21 @@ def test_sampled_peaks_match_the_limit_test_at_its_boundary() -> None:
     peak = max(np.max(np.abs(s.qd_rad_s) / v_max), np.max(np.abs(s.qdd_rad_s2) / a_max))
     assert abs(peak - 1.0) < 1e-6  # the binding limit is reached, not exceeded
     assert tr.within_limits(v_max, a_max * (1 + 1e-6))
+
+
+def test_the_time_law_interface_samples_what_it_promises() -> None:
+    """usage is the sampled peak share of the limits; positions and travel are the trajectory's (travel: the
+    summed absolute joint steps between fine samples)."""
+    v_max, a_max = np.full(12, 3.0), np.full(12, 4.0)
+    q_a, q_b = RNG.uniform(-1.0, 1.0, 12), RNG.uniform(-1.0, 1.0, 12)
+    for dt in (0.8, 2.0, 5.0):
+        tr = REST_TO_REST.trajectory(np.array([1.0, 1.0 + dt]), np.stack([q_a, q_b]))
+        s = tr.sample(np.linspace(1.0, 1.0 + dt, 20_001))
+        sampled = max(np.max(np.abs(s.qd_rad_s) / v_max), np.max(np.abs(s.qdd_rad_s2) / a_max))
+        assert REST_TO_REST.usage(q_a, 1.0, q_b, 1.0 + dt, v_max, a_max) == pytest.approx(sampled, rel=1e-6)
+        tau = np.array([0.0, 0.3, 0.7, 1.0])
+        np.testing.assert_allclose(REST_TO_REST.positions(q_a, 1.0, q_b, 1.0 + dt, tau),
+                                   tr.sample(1.0 + tau * dt).q_rad, atol=1e-12)
+        fine = tr.sample(1.0 + np.linspace(0.3, 0.7, 4001) * dt).q_rad
+        np.testing.assert_allclose(REST_TO_REST.travel(q_a, 1.0, q_b, 1.0 + dt, np.array([0.3]), np.array([0.7]))[0],
+                                   np.abs(np.diff(fine, axis=0)).sum(axis=0), rtol=1e-9)
