@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from capturecli.scenario.models import face_outward_normal
+from capturecli.scenario.precontact_settings import precontact_work_problems
 from capturecli.yamlio import FieldProblems
 
 if TYPE_CHECKING:
@@ -26,6 +27,7 @@ def check_scenario(s: Scenario) -> None:
     problems += _contact_points_on_faces(s)
     problems += _postcontact_limits(s)
     problems += _contact_schedule(s)
+    problems += precontact_work_problems(s)
     if problems:
         raise FieldProblems(problems)
 

@@ -1,54 +1,94 @@
-"""Scenario section `precontact`: pre-contact planning settings (paper section II)."""
+"""Scenario section `precontact`: pre-contact planning settings (paper section II).
+
+Every field that sets how much work or memory the stage takes has a bound, so that a valid scenario cannot
+ask for an unbounded amount; what the bounds allow together is checked against a stated budget when the
+scenario is validated (`precontact_work_problems`, with the estimate in the message):
+
+- re-check samples: phases.precontact_end_s x recheck_rate_hz + 1 <= RECHECK_SAMPLES_MAX (each sample holds
+  every body's pose and every pair's distance in memory and costs one distance pass over all pairs);
+- IK solves: 2 arms x palm_rolls x ik_seeds <= IK_SOLVES_MAX (each one up to 200 Newton steps).
+
+The planner's own work (motion checks) is bounded by the stage's --timeout; edge_resolution_m and
+planner_range bound how finely one motion can be cut (at most the travel of a motion over the resolution).
+"""
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 from pydantic import Field
 
-from capturecli.scenario.base import (
-    Model,
-    NonNegativeFloat,
-    PositiveFloat,
-)
+from capturecli.scenario.base import Model
+
+if TYPE_CHECKING:
+    from capturecli.scenario.models import Scenario
 
 Fraction = Annotated[float, Field(gt=0.0, le=1.0)]
+
+RECHECK_SAMPLES_MAX = 200_000  # about 20 s of pre-contact at 10 kHz, or 200 s at 1 kHz
+IK_SOLVES_MAX = 2_048
 
 
 class PrecontactConfig(Model):
     """Pre-contact planning settings (paper section II): clearances, the planner and the pre-contact postures."""
 
-    clearance_m: NonNegativeFloat = Field(
-        default=0.01, description="smallest allowed distance between the robot and anything else"
+    clearance_m: Annotated[float, Field(ge=0.0, le=0.5)] = Field(
+        default=0.01, description="smallest allowed distance between the robot and anything else (m, 0-0.5)"
     )
-    object_clearance_m: NonNegativeFloat = Field(
-        default=0.02, description="safety margin between the robot and the object before contact"
+    object_clearance_m: Annotated[float, Field(ge=0.0, le=0.5)] = Field(
+        default=0.02, description="safety margin between the robot and the object before contact (m, 0-0.5)"
     )
-    edge_resolution_m: PositiveFloat = Field(
+    edge_resolution_m: Annotated[float, Field(ge=0.001, le=0.1)] = Field(
         default=0.01,
-        description="largest displacement of any robot point relative to any other body between two checked "
-        "states of a motion (m); the checker inflates every clearance by half of it, so nothing between two "
-        "checked states comes closer than the clearance",
+        description="every checked state of a motion keeps each clearance plus half of this (m, 0.001-0.1); "
+        "then checks need never be closer than this in the relative motion of any two bodies, so it bounds "
+        "how densely a motion is checked",
     )
     speed_scale: Fraction = Field(
         default=1.0, description="fraction of the joint speed and acceleration limits the plan may use"
     )
-    planner_range: PositiveFloat = Field(
+    planner_range: Annotated[float, Field(ge=0.05, le=50.0)] = Field(
         default=2.0,
         description="RRT-Connect's longest step (OMPL range) in the space-time metric: (1 - time_weight) times "
-        "the joint distance (rad) plus time_weight times the time step (s)",
+        "the joint distance (rad) plus time_weight times the time step (s); 0.05-50",
     )
     time_weight: Fraction = Field(default=0.5, description="weight of time in the space-time metric")
-    ik_seeds: Annotated[int, Field(ge=1, le=256)] = Field(
-        default=12, description="IK starts per arm and palm roll: the start posture, then random ones (seeded)"
+    ik_seeds: Annotated[int, Field(ge=1, le=64)] = Field(
+        default=12, description="IK starts per arm and palm roll: the start posture, then random ones (seeded); "
+        "1-64"
     )
-    palm_rolls: Annotated[int, Field(ge=1, le=72)] = Field(
+    palm_rolls: Annotated[int, Field(ge=1, le=36)] = Field(
         default=8, description="palm rolls about the contact normal tried per arm, evenly spaced over a turn; the "
-        "best is then refined"
+        "best is then refined; 1-36"
     )
-    shortcut_rounds: Annotated[int, Field(ge=0, le=10_000)] = Field(
-        default=100, description="random shortcut attempts after the greedy pass"
+    shortcut_rounds: Annotated[int, Field(ge=0, le=1_000)] = Field(
+        default=100, description="random shortcut attempts after the greedy pass (0-1000)"
     )
-    recheck_rate_hz: PositiveFloat = Field(
-        default=1000.0, description="rate of the independent collision and clearance re-check of the result"
+    recheck_rate_hz: Annotated[float, Field(ge=10.0, le=10_000.0)] = Field(
+        default=1000.0, description="rate of the independent collision and clearance re-check of the result "
+        "(Hz, 10-10000)"
     )
+
+
+def recheck_samples(s: Scenario) -> int:
+    """How many states the re-check measures: every 1 / recheck_rate_hz over the pre-contact phase, and T."""
+    return int(s.phases.precontact_end_s * s.precontact.recheck_rate_hz) + 2
+
+
+def precontact_work_problems(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
+    """The stage's work estimated from the scenario, against the budgets of the module docstring."""
+    cfg = s.precontact
+    out: list[tuple[tuple[str | int, ...], str]] = []
+    n = recheck_samples(s)
+    if n > RECHECK_SAMPLES_MAX:
+        out.append((("precontact", "recheck_rate_hz"),
+                    f"the re-check would measure {n:,} states ({s.phases.precontact_end_s:g} s of pre-contact at "
+                    f"{cfg.recheck_rate_hz:g} Hz), beyond the budget of {RECHECK_SAMPLES_MAX:,}; lower the rate to "
+                    f"at most {RECHECK_SAMPLES_MAX / s.phases.precontact_end_s:.4g} Hz"))
+    solves = 2 * cfg.palm_rolls * cfg.ik_seeds
+    if solves > IK_SOLVES_MAX:
+        out.append((("precontact", "ik_seeds"),
+                    f"the pre-contact posture search would run {solves:,} IK solves (2 arms x {cfg.palm_rolls} palm "
+                    f"rolls x {cfg.ik_seeds} seeds), beyond the budget of {IK_SOLVES_MAX:,}; lower ik_seeds or "
+                    "palm_rolls"))
+    return out
