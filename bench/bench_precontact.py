@@ -1,13 +1,19 @@
-"""plan-precontact over many seeds: success rate, planning time (median, max), collision checks per second
-inside the planner, and the whole stage's time, for the default and the obstacle scenarios.
+"""plan-precontact against a plain OMPL RRT-Connect on the same collision checker, side by side in one run.
 
-Baseline measured in the same run: MuJoCo's collision pass alone (mj_kinematics + mj_collision in a tight
-loop on the planner's own checking model, no planner, no Python geometry), so the ratio says what the
-planner's Python side costs. The machine's load average is printed too: other processes share the CPU.
+For every case of precontact_cases.py and every seed: the pre-contact posture is found once (the same goal for
+both), then, interleaved,
+- capture: RRT-Connect with the distance-based motion checks (every instant keeps its clearance), then
+  shortcutting and timing within the speed and acceleration limits: "planning" is the RRT-Connect solve,
+  "path" everything that makes the timed path;
+- baseline (precontact_baseline.py): RRT-Connect with fixed linear steps, no time law, no guarantee between
+  its checked states.
+Reported per case: seeds solved, median planning time and collision checks per plan of each, and the ratios
+capture / baseline of the medians (targets, issue 15: planning <= 1.5x, checks <= 2x; 20/20 on the narrow gap).
+Cases that are impossible in time are run through the whole stage: they must be refused as impossible.
+With --stage, the whole stage (posture, planning, 1 kHz re-check) is timed too. The load average is printed:
+other processes share the CPU.
 
-Targets (issue 4): 100 % success, median planning time < 0.5 s, >= 100,000 collision checks/s.
-
-    .venv/bin/python bench/bench_precontact.py [--seeds 20] [--timeout 10]
+    .venv/bin/python bench/bench_precontact.py [--seeds 20] [--timeout 10] [--case NAME]... [--stage]
 """
 
 from __future__ import annotations
@@ -16,69 +22,102 @@ import argparse
 import os
 import statistics
 import time
-from pathlib import Path
+from typing import NamedTuple
 
-import mujoco
 import numpy as np
+from precontact_baseline import STEP_RAD, baseline_checker, plan_baseline
+from precontact_cases import CASES, Case
 
 from capturecli.errors import StageFailed
 from capturecli.precontact.collision import SceneChecker
-from capturecli.precontact.plan import plan_precontact
-from capturecli.scenario import load_scenario
+from capturecli.precontact.deadline import Deadline
+from capturecli.precontact.edges import scenario_edge_checker
+from capturecli.precontact.plan import plan_path, plan_precontact
+from capturecli.precontact.postures import precontact_posture
+from capturecli.robot.model import load_dual_arm
+from capturecli.scenario import Scenario
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENARIOS = ("paper_va_5kg.yaml", "obstacles_crossing.yaml")
+
+class Run(NamedTuple):
+    solved: bool
+    planning_s: float
+    checks: int
+    path_s: float = float("nan")
+    path_checks: int = 0
 
 
-def raw_checks_per_s(s, n: int = 20_000, repeats: int = 5) -> float:
-    """mj_kinematics + mj_collision per second on the planner's checking model at its start state (median of
-    `repeats` runs)."""
+def _ours(s: Scenario, q_goal: np.ndarray, timeout_s: float) -> Run:
     checker = SceneChecker(s)
+    edges = scenario_edge_checker(s, checker)
     q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
-    checker.is_clear(q0, 0.0)  # places everything
-    m, d = checker.model, checker.data
-    rates = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        for _ in range(n):
-            mujoco.mj_kinematics(m, d)
-            mujoco.mj_collision(m, d)
-        rates.append(n / (time.perf_counter() - t0))
-    return statistics.median(rates)
+    try:
+        p = plan_path(s, edges, q0, q_goal, Deadline(timeout_s))
+    except StageFailed:
+        return Run(False, float("nan"), 0)
+    return Run(True, p.stats.planning_time_s, p.stats.collision_checks, p.path_time_s, p.path_checks)
+
+
+def _baseline(s: Scenario, q_goal: np.ndarray, timeout_s: float) -> Run:
+    b = plan_baseline(s, baseline_checker(s), q_goal, timeout_s=timeout_s, seed=s.seed)
+    return Run(b.solved, b.planning_time_s if b.solved else float("nan"), b.collision_checks)
+
+
+def _median(runs: list[Run], field: str) -> float:
+    vals = [getattr(r, field) for r in runs if r.solved]
+    return statistics.median(vals) if vals else float("nan")
+
+
+def _solvable(case: Case, seeds: int, timeout_s: float, stage: bool) -> None:
+    ours, base, wall = [], [], []
+    for seed in range(seeds):
+        s = case.build().model_copy(update={"seed": seed})
+        goal = precontact_posture(s, load_dual_arm(s.robot), SceneChecker(s)).q_rad
+        ours.append(_ours(s, goal, timeout_s))
+        base.append(_baseline(s, goal, timeout_s))
+        if stage:
+            t0 = time.perf_counter()
+            plan_precontact(s, timeout_s=timeout_s)
+            wall.append(time.perf_counter() - t0)
+    n_o, n_b = sum(r.solved for r in ours), sum(r.solved for r in base)
+    po, pb, co, cb = (_median(ours, "planning_s"), _median(base, "planning_s"), _median(ours, "checks"),
+                      _median(base, "checks"))
+    path, path_checks = _median(ours, "path_s"), _median(ours, "path_checks")
+    print(f"| {case.name} | {n_o}/{seeds} | {n_b}/{seeds} | {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} | "
+          f"{co:.0f} | {cb:.0f} | {co / cb:.2f} | {path * 1e3:.1f} ({path / pb:.2f}x) | {path_checks:.0f} | "
+          + (f"{statistics.median(wall):.2f} s |" if wall else "- |"), flush=True)
+
+
+def _impossible(case: Case, timeout_s: float) -> None:
+    s = case.build()
+    t0 = time.perf_counter()
+    try:
+        plan_precontact(s, timeout_s=timeout_s)
+        verdict = "PLANNED (expected: impossible)"
+    except StageFailed as e:
+        verdict = "refused as impossible" if e.message.startswith("impossible") else f"FAILED: {e.message[:80]}"
+    print(f"| {case.name} | {verdict} in {time.perf_counter() - t0:.2f} s (whole stage) |", flush=True)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--timeout", type=float, default=10.0)
+    ap.add_argument("--case", action="append", help="run only these cases (names in precontact_cases.py)")
+    ap.add_argument("--stage", action="store_true", help="also time the whole stage (posture and re-check too)")
     args = ap.parse_args()
-    print(f"cpus {os.cpu_count()}, load average at start {os.getloadavg()[0]:.2f}")
-    for name in SCENARIOS:
-        base = load_scenario(ROOT / "scenarios" / name)
-        raw = raw_checks_per_s(base)
-        plan_s, rates, wall, fails = [], [], [], []
-        for seed in range(args.seeds):
-            s = base.model_copy(update={"seed": seed})
-            t0 = time.perf_counter()
-            try:
-                r = plan_precontact(s, timeout_s=args.timeout)
-            except StageFailed as e:
-                fails.append(f"seed {seed}: {e.message}")
-                continue
-            wall.append(time.perf_counter() - t0)
-            plan_s.append(r.stats.planning_time_s)
-            rates.append(r.stats.checks_per_s)
-        ok = len(plan_s)
-        print(f"\n{name}: {ok}/{args.seeds} solved ({100.0 * ok / args.seeds:.0f} %)")
-        if ok:
-            print(f"  planning time   median {statistics.median(plan_s) * 1e3:7.1f} ms   "
-                  f"max {max(plan_s) * 1e3:7.1f} ms")
-            print(f"  checks/s        median {statistics.median(rates):9,.0f}   min {min(rates):9,.0f}")
-            print(f"  baseline        {raw:9,.0f} checks/s (collision pass alone); planner / baseline "
-                  f"{statistics.median(rates) / raw:.2f}")
-            print(f"  whole stage     median {statistics.median(wall):.2f} s (posture, plan, shortcut, 1 kHz re-check)")
-        for f in fails:
-            print("  FAILED", f)
+    cases = [c for c in CASES if not args.case or c.name in args.case]
+    print(f"cpus {os.cpu_count()}, load average at start {os.getloadavg()[0]:.2f}; baseline step "
+          f"{STEP_RAD:g} rad; medians over solved seeds; times in ms\n")
+    print("| case | capture solved | baseline solved | capture planning | baseline planning | ratio | "
+          "capture checks | baseline checks | ratio | capture path (vs baseline planning) | path checks | "
+          "whole stage |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for case in cases:
+        if case.solvable:
+            _solvable(case, args.seeds, args.timeout, args.stage)
+    for case in cases:
+        if not case.solvable:
+            _impossible(case, args.timeout)
     print(f"\nload average at end {os.getloadavg()[0]:.2f}")
 
 
