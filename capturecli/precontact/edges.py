@@ -8,9 +8,10 @@ need_p = L_p . travel(tau_0, tau_1) + v_p (t_1 - t_0): the robot's part from the
 joint's travel under the time law (resolution.py), the scene's from the speed bound of the pair's body in the
 motion's time window (scene_speeds.py). If need_p <= s_p(tau_0) + s_p(tau_1) for every pair, the stretch is
 safe: at any instant between, the distance travelled from one end or the other is within that end's slack
-(the two parts add up to need_p), so the pair keeps its clearance. Otherwise the stretch is split at its
-middle and the middle state is checked. Stretches are refined level by level (all the open stretches of one
-level at once), so a blocked motion is usually rejected after a few coarse checks.
+(the two parts add up to need_p), so the pair keeps its clearance. Otherwise the stretch is cut into as many
+equal parts as the slacks of its ends ask for, and the new states are checked. Stretches are refined level
+by level (all the open stretches of one level at once, coarse to fine), so a blocked motion is usually
+rejected after a few coarse checks; a pair safe on every open stretch is safe throughout and is dropped.
 
 A state is valid only if every slack is at least `keep_m` (half the edge resolution), so a stretch whose need
 is within the resolution is always safe: the refinement stops there at the latest, and a motion is never
@@ -55,6 +56,8 @@ def _bisection_ranks(n: int) -> Array:
 _RANK = np.full((MAX_PIECES + 1, MAX_PIECES + 1), MAX_PIECES)  # _RANK[n, k]: for a stretch cut into n parts
 for _n in range(1, MAX_PIECES + 1):
     _RANK[_n, : _n + 1] = _bisection_ranks(_n)
+_FRACTIONS = [np.arange(1, n) / n if n else np.zeros(0) for n in range(MAX_PIECES + 1)]  # interior points
+_ORDER = [np.argsort(_RANK[n, 1:n], kind="stable") if n else np.zeros(0, dtype=int) for n in range(MAX_PIECES + 1)]
 CACHE_STATES = 50_000  # endpoint slacks kept (oldest dropped first)
 
 
@@ -161,27 +164,42 @@ class EdgeChecker:
         s_a = s_b if s_a is None else s_a
         s_b = s_a if s_b is None else s_b
         v_pair = np.append(self.speeds.window_m_s(t_a, t_b), 0.0)[self.pair_body]  # (n_pairs,) m/s
-        # The open stretches: their ends (fractions of the motion's time) and the slacks there.
+        # The open stretches (their ends, as fractions of the motion's time, and the slacks there) and the pairs
+        # not yet known to be safe on all of them (a pair safe on every open stretch is safe throughout).
         u0, u1 = np.zeros(1), np.ones(1)
         s0, s1 = s_a[None, :], s_b[None, :]
+        pairs = np.arange(len(v_pair))
+        lever_T = self.lever_arms_T
         for _ in range(MAX_LEVELS):
-            need = self.law.travel(q_a, t_a, q_b, t_b, u0, u1) @ self.lever_arms_T
+            need = self.law.travel(q_a, t_a, q_b, t_b, u0, u1) @ lever_T
             need += np.multiply.outer((u1 - u0) * dt, v_pair)
-            ratio = (need / (s0 + s1)).max(axis=1)  # > 1: the stretch is not yet known to be safe
-            open_ = ratio > 1.0
+            ratio = need / (s0 + s1)  # > 1: not yet known to be safe on that stretch
+            if pending < 0:  # (a guessed slack must not drop a pair)
+                keep_pairs = (ratio > 1.0).any(axis=0)
+                if not keep_pairs.any():
+                    return True
+                pairs, lever_T, v_pair = pairs[keep_pairs], lever_T[:, keep_pairs], v_pair[keep_pairs]
+                ratio, s0, s1 = ratio[:, keep_pairs], s0[:, keep_pairs], s1[:, keep_pairs]
+            worst = ratio.max(axis=1)
+            open_ = worst > 1.0
             if pending >= 0:
                 open_[:] = True  # the first level (one stretch), with the end still to check
-            elif not open_.any():
-                return True
-            # Cut each open stretch into as many equal parts as its ends' slacks ask for (SPLIT_FACTOR more,
-            # so that one more level is rarely needed), and check the new points coarse to fine.
-            n = np.clip(np.ceil(SPLIT_FACTOR * ratio[open_]), 1, MAX_PIECES).astype(int)
+            # Cut each open stretch into as many equal parts as its ends' slacks ask for, and check the new
+            # points coarse to fine.
+            n = np.minimum(np.maximum(np.ceil(SPLIT_FACTOR * worst[open_]), 1.0), MAX_PIECES).astype(int)
             u0, u1, s0, s1 = u0[open_], u1[open_], s0[open_], s1[open_]
-            owner = np.repeat(np.arange(len(n)), n - 1)
-            j = np.arange(len(owner)) - np.repeat(np.cumsum(n - 1) - (n - 1), n - 1) + 1
-            um = u0[owner] + (u1 - u0)[owner] * j / n[owner]
-            order = np.lexsort((owner, _RANK[n[owner], j]))
-            u_check = um[order] if pending < 0 else np.r_[float(pending), um[order]]
+            if len(n) == 1:  # the common case, in fewer steps
+                order, frac = _ORDER[n[0]], _FRACTIONS[n[0]]
+                um = u0[0] + (u1[0] - u0[0]) * frac
+                u_check = um[order]
+            else:
+                owner = np.repeat(np.arange(len(n)), n - 1)
+                j = np.arange(len(owner)) - np.repeat(np.cumsum(n - 1) - (n - 1), n - 1) + 1
+                um = u0[owner] + (u1 - u0)[owner] * j / n[owner]
+                order = np.lexsort((owner, _RANK[n[owner], j]))
+                u_check = um[order]
+            if pending >= 0:
+                u_check = np.r_[float(pending), u_check]
             got = self.checker.slacks(self.law.positions(q_a, t_a, q_b, t_b, u_check), t_a + u_check * dt,
                                       stop_below=keep)
             if len(got) < len(u_check) or got[-1].min() < keep:
@@ -191,13 +209,19 @@ class EdgeChecker:
                 self._remember(*((q_a, t_a) if pending == 0 else (q_b, t_b)), real)
                 s0, s1 = (real[None, :], s1) if pending == 0 else (s0, real[None, :])
                 pending = -1
+            sm = np.empty((len(um), len(pairs)))
+            sm[order] = got[:, pairs]
+            if len(n) == 1:
+                u0, u1 = np.r_[u0, um], np.r_[um, u1]
+                s0, s1 = np.concatenate([s0, sm]), np.concatenate([sm, s1])
+                continue
             # The new stretches: the nodes of each open one (its ends and new points) in order, pairwise.
             base = np.cumsum(n + 1) - (n + 1)
             last = base + n
-            nodes_u, nodes_s = np.empty(last[-1] + 1), np.empty((last[-1] + 1, s0.shape[1]))
+            nodes_u, nodes_s = np.empty(last[-1] + 1), np.empty((last[-1] + 1, len(pairs)))
             nodes_u[base], nodes_u[last], nodes_s[base], nodes_s[last] = u0, u1, s0, s1
             inner = base[owner] + j
-            nodes_u[inner[order]], nodes_s[inner[order]] = um[order], got
+            nodes_u[inner], nodes_s[inner] = um, sm
             left = np.ones(len(nodes_u), dtype=bool)
             left[last] = False
             left = np.flatnonzero(left)

@@ -124,6 +124,11 @@ class RestToRestTrajectory(NamedTuple):
         )
 
 
+def _blend(tau: Array) -> Array:
+    """quintic_blend for tau already within [0, 1] (the motion checks' hot path: no clipping)."""
+    return tau * tau * tau * (10.0 + tau * (6.0 * tau - 15.0))
+
+
 class RestToRestQuintic:
     """The rest-to-rest quintic time law (the module docstring)."""
 
@@ -137,11 +142,11 @@ class RestToRestQuintic:
 
     def positions(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau: Array) -> Array:
         q_a = np.asarray(q_a)
-        return q_a[None, :] + quintic_blend(tau)[:, None] * (np.asarray(q_b) - q_a)[None, :]
+        return q_a + np.multiply.outer(_blend(np.asarray(tau, dtype=float)), np.asarray(q_b) - q_a)
 
     def travel(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau_0: Array, tau_1: Array) -> Array:
         dq = np.abs(np.asarray(q_b) - np.asarray(q_a))
-        return (quintic_blend(tau_1) - quintic_blend(tau_0))[:, None] * dq[None, :]
+        return np.multiply.outer(_blend(np.asarray(tau_1, dtype=float)) - _blend(np.asarray(tau_0, dtype=float)), dq)
 
     def trajectory(self, t_s: Array, q_rad: Array) -> RestToRestTrajectory:
         return RestToRestTrajectory(np.asarray(t_s, dtype=float), np.asarray(q_rad, dtype=float))
