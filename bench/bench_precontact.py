@@ -7,7 +7,8 @@ both), then, interleaved,
   "path" everything that makes the timed path;
 - baseline (precontact_baseline.py): RRT-Connect with fixed linear steps, no time law, no guarantee between
   its checked states.
-Reported per case: seeds solved, median planning time and collision checks per plan of each, and the ratios
+Reported per case: seeds solved, median planning time (wall clock; and the ratio of this process's CPU time,
+which the other jobs on a shared machine disturb less) and collision checks per plan of each, and the ratios
 capture / baseline of the medians (targets, issue 15: planning <= 1.5x, checks <= 2x; 20/20 on the narrow gap).
 Cases that are impossible in time are run through the whole stage: they must be refused as impossible.
 With --stage, the whole stage (posture, planning, 1 kHz re-check) is timed too. The load average is printed:
@@ -41,8 +42,10 @@ from capturecli.scenario import Scenario
 class Run(NamedTuple):
     solved: bool
     planning_s: float
+    planning_cpu_s: float
     checks: int
     path_s: float = float("nan")
+    path_cpu_s: float = float("nan")
     path_checks: int = 0
 
 
@@ -53,13 +56,14 @@ def _ours(s: Scenario, q_goal: np.ndarray, timeout_s: float) -> Run:
     try:
         p = plan_path(s, edges, q0, q_goal, Deadline(timeout_s))
     except StageFailed:
-        return Run(False, float("nan"), 0)
-    return Run(True, p.stats.planning_time_s, p.stats.collision_checks, p.path_time_s, p.path_checks)
+        return Run(False, float("nan"), float("nan"), 0)
+    return Run(True, p.stats.planning_time_s, p.stats.planning_cpu_s, p.stats.collision_checks, p.path_time_s,
+               p.path_cpu_s, p.path_checks)
 
 
 def _baseline(s: Scenario, q_goal: np.ndarray, timeout_s: float) -> Run:
     b = plan_baseline(s, baseline_checker(s), q_goal, timeout_s=timeout_s, seed=s.seed)
-    return Run(b.solved, b.planning_time_s if b.solved else float("nan"), b.collision_checks)
+    return Run(b.solved, b.planning_time_s, b.planning_cpu_s, b.collision_checks)
 
 
 def _median(runs: list[Run], field: str) -> float:
@@ -79,11 +83,12 @@ def _solvable(case: Case, seeds: int, timeout_s: float, stage: bool) -> None:
             plan_precontact(s, timeout_s=timeout_s)
             wall.append(time.perf_counter() - t0)
     n_o, n_b = sum(r.solved for r in ours), sum(r.solved for r in base)
-    po, pb, co, cb = (_median(ours, "planning_s"), _median(base, "planning_s"), _median(ours, "checks"),
-                      _median(base, "checks"))
-    path, path_checks = _median(ours, "path_s"), _median(ours, "path_checks")
-    print(f"| {case.name} | {n_o}/{seeds} | {n_b}/{seeds} | {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} | "
-          f"{co:.0f} | {cb:.0f} | {co / cb:.2f} | {path * 1e3:.1f} ({path / pb:.2f}x) | {path_checks:.0f} | "
+    m = {f: (_median(ours, f), _median(base, f)) for f in ("planning_s", "planning_cpu_s", "checks")}
+    (po, pb), (co_cpu, cb_cpu), (co, cb) = m["planning_s"], m["planning_cpu_s"], m["checks"]
+    path, path_cpu, path_checks = _median(ours, "path_s"), _median(ours, "path_cpu_s"), _median(ours, "path_checks")
+    print(f"| {case.name} | {n_o}/{seeds} | {n_b}/{seeds} | {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} "
+          f"({co_cpu / cb_cpu:.2f}) | {co:.0f} | {cb:.0f} | {co / cb:.2f} | {path * 1e3:.1f} | {path / pb:.2f} "
+          f"({path_cpu / cb_cpu:.2f}) | {path_checks / cb:.2f} | "
           + (f"{statistics.median(wall):.2f} s |" if wall else "- |"), flush=True)
 
 
@@ -108,10 +113,10 @@ def main() -> None:
     cases = [c for c in CASES if not args.case or c.name in args.case]
     print(f"cpus {os.cpu_count()}, load average at start {os.getloadavg()[0]:.2f}; baseline step "
           f"{STEP_RAD:g} rad; medians over solved seeds; times in ms\n")
-    print("| case | capture solved | baseline solved | capture planning | baseline planning | ratio | "
-          "capture checks | baseline checks | ratio | capture path (vs baseline planning) | path checks | "
-          "whole stage |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| case | capture solved | baseline solved | capture planning (ms) | baseline planning (ms) | ratio (CPU) | "
+          "capture checks | baseline checks | ratio | capture path (ms) | path / baseline planning (CPU) | "
+          "path checks / baseline | whole stage |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for case in cases:
         if case.solvable:
             _solvable(case, args.seeds, args.timeout, args.stage)

@@ -33,6 +33,7 @@ class BaselineRun(NamedTuple):
     planning_time_s: float  # OMPL's solve, wall clock
     collision_checks: int  # states checked (validity checks and motion steps)
     states: int
+    planning_cpu_s: float  # this process's CPU time in the solve
 
 
 def coarse_to_fine(n: int) -> np.ndarray:
@@ -102,10 +103,10 @@ def plan_baseline(s: Scenario, checker: SceneChecker, q_goal_rad: np.ndarray, *,
     planner.setProblemDefinition(pdef)
     planner.setup()
     checks0 = checker.checks
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     status = planner.solve(ob.timedPlannerTerminationCondition(timeout_s))
-    elapsed = time.perf_counter() - t0
+    elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
     data = ob.PlannerData(si)
     planner.getPlannerData(data)
     return BaselineRun(bool(status) and pdef.hasExactSolution(), elapsed, checker.checks - checks0,
-                       int(data.numVertices()))
+                       int(data.numVertices()), cpu)

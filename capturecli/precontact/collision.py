@@ -87,6 +87,14 @@ class SceneChecker:
         share = np.minimum(LEVER_CAP, self.lever_arms_m.sum(axis=1) / LEVER_REF_M)
         self.pair_look_ahead_m = self.look_ahead_m * np.where(moving, np.maximum(share, 1.0), share)
         self.far_slack_m = self.keep_m + self.pair_look_ahead_m  # what a pair MuJoCo does not report keeps
+        # Pairs with a body fast enough to cross the look-ahead within a second also get their bounding
+        # spheres' gap as a slack (a far, fast obstacle would otherwise ask for checks however far away it is).
+        body_speed = np.append(self.speeds.body_max_m_s(), 0.0)[self.pair_body]
+        sp = np.flatnonzero(body_speed * 1.0 > self.look_ahead_m)
+        ga = np.array([probe.model.geom(pairs[k].geom_a).id for k in sp], dtype=int)
+        gb = np.array([probe.model.geom(pairs[k].geom_b).id for k in sp], dtype=int)
+        self._spheres = (sp, ga, gb, probe.model.geom_rbound[ga] + probe.model.geom_rbound[gb]
+                         + self.clearance_m[sp] + self.tolerance_m)  # (pairs, geom a, geom b, radii + offset)
 
         def own_pairs(spec: mujoco.MjSpec) -> None:
             for g in spec.geoms:
@@ -108,11 +116,12 @@ class SceneChecker:
         self._valid_range = (float(self._offset.min() + self.keep_m), float(self._offset.max() + self.keep_m))
         sc = self.scene
         self._track = SceneTrack(s, s.phases.postcontact_end_s)
-        self._robot = sc.robot_qpos
+        r = sc.robot_qpos
+        self._robot = slice(int(r[0]), int(r[0]) + len(r)) if np.array_equal(r, np.arange(r[0], r[0] + len(r))) else r
         self._plat, self._obj = sc.platform_qpos, sc.object_qpos
         self._mocap = np.array([sc.obstacle_mocap[o.name] for o in s.obstacles], dtype=int)
-        if sorted(self._mocap.tolist()) != list(range(m.nmocap)):
-            raise RuntimeError("the scene's mocap bodies are not exactly the obstacles")  # pragma: no cover
+        if self._mocap.tolist() != list(range(m.nmocap)):
+            raise RuntimeError("the scene's mocap bodies are not the obstacles in order")  # pragma: no cover
         # Everything that does not change from state to state: the robot's other qpos entries (none), the
         # orientations of the bodies that never turn.
         self._qpos0 = m.qpos0.copy()
@@ -132,8 +141,7 @@ class SceneChecker:
         qpos[:, self._robot] = q
         p = self._track.positions(t)
         qpos[:, self._plat:self._plat + 3], qpos[:, self._obj:self._obj + 3] = p[:, 0], p[:, 1]
-        mpos = np.empty((n, len(self._mocap), 3))
-        mpos[:, self._mocap] = p[:, 2:]
+        mpos = p[:, 2:]  # the obstacles in mocap order (checked in __init__)
         mquat = None
         if self._turning:
             turned = self._track.turning_quats(t)
@@ -144,7 +152,7 @@ class SceneChecker:
                 elif b == 1:
                     qpos[:, self._obj + 3:self._obj + 7] = turned[:, j]
                 else:
-                    mquat[:, self._mocap[b - 2]] = turned[:, j]
+                    mquat[:, b - 2] = turned[:, j]
         return qpos, mpos, mquat
 
     def _passes(self, q: Array, t: Array):  # noqa: ANN202 - a generator of nothing, see below
@@ -180,38 +188,85 @@ class SceneChecker:
         return bool(closest < lo or (closest < hi and self._slack_of(dist, d.contact.geom[:n]).min() < self.keep_m))
 
     # ------------------------------------------------------------------ queries
-    def slacks(self, q: Array, t: Array, *, stop_below: float | None = None) -> Array:
+    def slacks(self, q: Array, t: Array, *, stop_below: float | None = None, pairs: Array | None = None) -> Array:
         """Slack (n, n_pairs) m of states q (n, 12) rad at t (n,) s: a lower bound on each pair's distance
         minus its clearance (its exact distance, less the tolerance, within the look-ahead; the look-ahead
-        itself beyond). With stop_below (at most keep_m), stops after the first state whose smallest slack is
-        below it (fewer rows are returned then; the last one is that state's)."""
+        itself, or the bounding spheres' gap, beyond). With stop_below (at most keep_m), stops at the first state
+        whose smallest slack over all pairs is below it and returns the rows before it (fewer rows than states
+        means that one was found). With pairs (indices), only those columns are returned (stop_below still looks
+        at every pair)."""
         n = len(np.atleast_1d(t))
         d = self.data
         counts, dists, geoms = [], [], []
+        cols = np.arange(len(self._offset)) if pairs is None else np.asarray(pairs)
+        sp, a, b, radii = self._spheres if pairs is None else self._spheres_among(cols)
+        xpos = np.empty((n, self.model.ngeom, 3)) if len(sp) else None
         # A state is surely valid if its closest contact keeps the largest valid distance of any pair, surely
         # not if it keeps less than the smallest; only in between are its contacts' pairs looked up.
         lo, hi = self._valid_range
-        for i in self._passes(q, t):
+        qpos, mpos, mquat = self._stack(np.atleast_2d(q), np.atleast_1d(t))
+        m = self.model
+        kinematics, collision = mujoco.mj_kinematics, mujoco.mj_collision
+        d_qpos, d_mpos, d_mquat = d.qpos, d.mocap_pos, d.mocap_quat
+        obstacles = mpos.shape[1] > 0
+        if obstacles:
+            d_mquat[:] = self._mocap_quat
+        for i in range(n):
+            d_qpos[:] = qpos[i]
+            if obstacles:
+                d_mpos[:] = mpos[i]
+                if mquat is not None:
+                    d_mquat[:] = mquat[i]
+            kinematics(m, d)
+            collision(m, d)
+            self.checks += 1
+            if xpos is not None:
+                xpos[i] = d.geom_xpos
             c = d.ncon
             counts.append(c)
             if c:
                 con = d.contact
-                dist = con.dist[:c].copy()
-                dists.append(dist), geoms.append(con.geom[:c].copy())
+                dist, geom = con.dist[:c].copy(), con.geom[:c].copy()
+                dists.append(dist), geoms.append(geom)
                 if stop_below is not None:
                     closest = dist.min()
-                    if closest < lo or (closest < hi and self._slack_of(dist, geoms[-1]).min() < stop_below):
-                        n = i + 1
+                    if closest < lo or (closest < hi and self._slack_of(dist, geom).min() < stop_below):
+                        n = i
+                        counts.pop(), dists.pop(), geoms.pop()
                         break
-        out = np.empty((n, len(self._offset)))
-        out[:] = self.far_slack_m
+        out = np.empty((n, len(cols)))
+        if not n:
+            return out
+        out[:] = self.far_slack_m[cols]
+        if xpos is not None:
+            gap = xpos[:n, a] - xpos[:n, b]
+            out[:, sp] = np.maximum(out[:, sp], np.sqrt(np.einsum("npk,npk->np", gap, gap)) - radii)
         if dists:
             g = np.concatenate(geoms)
             k = self._pair_of[g[:, 0], g[:, 1]]
-            at = (np.repeat(np.arange(len(counts)), counts), k)
+            value = np.concatenate(dists) - self._offset[k]
+            row = np.repeat(np.arange(len(counts)), counts)
+            if pairs is not None:  # to the columns asked for
+                col = self._column_of(cols)[k]
+                wanted = col >= 0
+                row, k, value = row[wanted], col[wanted], value[wanted]
+            at = (row, k)
             out[at] = np.inf
-            np.minimum.at(out, at, np.concatenate(dists) - self._offset[k])
+            np.minimum.at(out, at, value)
         return out
+
+    def _column_of(self, cols: Array) -> Array:
+        """(n_pairs,) int: each pair's column among cols, or -1."""
+        where = np.full(len(self._offset), -1, dtype=int)
+        where[cols] = np.arange(len(cols))
+        return where
+
+    def _spheres_among(self, cols: Array) -> tuple[Array, Array, Array, Array]:
+        """The bounding-sphere pairs among the columns cols: their columns, geoms and radii."""
+        p, a, b, radii = self._spheres
+        col = self._column_of(cols)[p]
+        wanted = col >= 0
+        return col[wanted], a[wanted], b[wanted], radii[wanted]
 
     def _slack_of(self, dist: Array, geom: Array) -> Array:
         return dist - self._offset[self._pair_of[geom[:, 0], geom[:, 1]]]

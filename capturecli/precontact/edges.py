@@ -16,7 +16,9 @@ rejected after a few coarse checks; a pair safe on every open stretch is safe th
 A state is valid only if every slack is at least `keep_m` (half the edge resolution), so a stretch whose need
 is within the resolution is always safe: the refinement stops there at the latest, and a motion is never
 checked more densely than at the resolution. Far from everything, one check vouches for a long stretch.
-The slack of each motion's ends is cached (tree states start and end many motions).
+Both ends of every motion are checked (the planner's states are checked lazily, by the first motion that
+reaches them: most motions end at a new state, so it is checked first, alone) and their slacks cached (tree
+states start and end many motions).
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ if TYPE_CHECKING:
 
 MAX_LEVELS = 40  # refinement depth guard (2^-40 of a motion); reached only if keep_m were 0
 MAX_PIECES = 64  # most parts one stretch is split into at once
-SPLIT_FACTOR = 1.0  # parts per stretch: this times what its ends' slacks ask for
+SPLIT_FACTOR = 1.5  # parts per stretch: this times what its ends' slacks ask for (fewer levels, a few more checks)
 
 
 def _bisection_ranks(n: int) -> Array:
@@ -84,6 +86,7 @@ class EdgeChecker:
         self.lever_arms_T = np.ascontiguousarray(checker.lever_arms_m.T)  # (12, n_pairs) m/rad
         self.speeds = checker.speeds
         self.pair_body = checker.pair_body
+        self._pair_speeds = checker.speeds.for_pairs(checker.pair_body)
         self.law = law
         self.keep_m = checker.keep_m
         self.deadline = np.inf
@@ -106,11 +109,11 @@ class EdgeChecker:
         hit = self._cache.get((q.tobytes(), float(t)))
         if hit is not None:
             return hit
-        s = self.checker.slack(q, t)
-        if s.min() < self.keep_m:
+        s = self.checker.slacks(q, np.array([float(t)]), stop_below=self.keep_m)
+        if not len(s):
             return None
-        self._remember(q, t, s)
-        return s
+        self._remember(q, t, s[0])
+        return s[0]
 
     def state_valid(self, q: Array, t: float) -> bool:
         """Whether (q, t) keeps every pair's clearance plus keep_m."""
@@ -150,20 +153,11 @@ class EdgeChecker:
     def _clear(self, q_a: Array, t_a: float, q_b: Array, t_b: float) -> bool:
         """The distance-based refinement of the module docstring."""
         keep, dt = self.keep_m, t_b - t_a
-        s_a, s_b = self._cache.get((q_a.tobytes(), float(t_a))), self._cache.get((q_b.tobytes(), float(t_b)))
-        if s_a is None and s_b is None:
-            ends = self.checker.slacks(np.stack([q_b, q_a]), np.array([t_b, t_a]), stop_below=keep)
-            if len(ends) < 2 or ends[-1].min() < keep:
-                return False
-            s_b, s_a = ends
-            self._remember(q_a, t_a, s_a)
-            self._remember(q_b, t_b, s_b)
-        # An end not checked yet (a new state of the planner) is checked with the first refinement's states,
-        # its slack guessed from the other end until then.
-        pending = 0 if s_a is None else 1 if s_b is None else -1
-        s_a = s_b if s_a is None else s_a
-        s_b = s_a if s_b is None else s_b
-        v_pair = np.append(self.speeds.window_m_s(t_a, t_b), 0.0)[self.pair_body]  # (n_pairs,) m/s
+        s_b = self.state_slack(q_b, t_b)  # the new state of a tree's extension first: most motions end there
+        s_a = self.state_slack(q_a, t_a) if s_b is not None else None
+        if s_a is None:
+            return False
+        v_pair = self._pair_speeds.window_m_s(t_a, t_b)  # (n_pairs,) m/s
         # The open stretches (their ends, as fractions of the motion's time, and the slacks there) and the pairs
         # not yet known to be safe on all of them (a pair safe on every open stretch is safe throughout).
         u0, u1 = np.zeros(1), np.ones(1)
@@ -174,16 +168,13 @@ class EdgeChecker:
             need = self.law.travel(q_a, t_a, q_b, t_b, u0, u1) @ lever_T
             need += np.multiply.outer((u1 - u0) * dt, v_pair)
             ratio = need / (s0 + s1)  # > 1: not yet known to be safe on that stretch
-            if pending < 0:  # (a guessed slack must not drop a pair)
-                keep_pairs = (ratio > 1.0).any(axis=0)
-                if not keep_pairs.any():
-                    return True
-                pairs, lever_T, v_pair = pairs[keep_pairs], lever_T[:, keep_pairs], v_pair[keep_pairs]
-                ratio, s0, s1 = ratio[:, keep_pairs], s0[:, keep_pairs], s1[:, keep_pairs]
+            keep_pairs = (ratio > 1.0).any(axis=0)
+            if not keep_pairs.any():
+                return True
+            pairs, lever_T, v_pair = pairs[keep_pairs], lever_T[:, keep_pairs], v_pair[keep_pairs]
+            ratio, s0, s1 = ratio[:, keep_pairs], s0[:, keep_pairs], s1[:, keep_pairs]
             worst = ratio.max(axis=1)
             open_ = worst > 1.0
-            if pending >= 0:
-                open_[:] = True  # the first level (one stretch), with the end still to check
             # Cut each open stretch into as many equal parts as its ends' slacks ask for, and check the new
             # points coarse to fine.
             n = np.minimum(np.maximum(np.ceil(SPLIT_FACTOR * worst[open_]), 1.0), MAX_PIECES).astype(int)
@@ -198,21 +189,14 @@ class EdgeChecker:
                 um = u0[owner] + (u1 - u0)[owner] * j / n[owner]
                 order = np.lexsort((owner, _RANK[n[owner], j]))
                 u_check = um[order]
-            if pending >= 0:
-                u_check = np.r_[float(pending), u_check]
             got = self.checker.slacks(self.law.positions(q_a, t_a, q_b, t_b, u_check), t_a + u_check * dt,
-                                      stop_below=keep)
-            if len(got) < len(u_check) or got[-1].min() < keep:
-                return False
-            if pending >= 0:  # the first level has one stretch: put the checked end's real slack in
-                real, got = got[0], got[1:]
-                self._remember(*((q_a, t_a) if pending == 0 else (q_b, t_b)), real)
-                s0, s1 = (real[None, :], s1) if pending == 0 else (s0, real[None, :])
-                pending = -1
+                                      stop_below=keep, pairs=pairs)
+            if len(got) < len(u_check):
+                return False  # a state that is not valid (slacks stops there)
             sm = np.empty((len(um), len(pairs)))
-            sm[order] = got[:, pairs]
+            sm[order] = got
             if len(n) == 1:
-                u0, u1 = np.r_[u0, um], np.r_[um, u1]
+                u0, u1 = np.concatenate([u0, um]), np.concatenate([um, u1])
                 s0, s1 = np.concatenate([s0, sm]), np.concatenate([sm, s1])
                 continue
             # The new stretches: the nodes of each open one (its ends and new points) in order, pairwise.

@@ -58,7 +58,8 @@ ATTEMPT_SEED_STRIDE = 7919  # a prime: attempt k plans with seed + k * stride
 class PathPlan(NamedTuple):
     """The timed path from the start to the posture: the trajectory, the planner's waypoints before
     shortcutting, its statistics (of the attempt that succeeded), the attempts made, and the wall time (s)
-    and collision checks of everything that made the path (RRT-Connect, shortcutting, timing; all attempts)."""
+    and collision checks of everything that made the path (RRT-Connect, shortcutting, timing; all attempts),
+    and this process's CPU time in it (s)."""
 
     trajectory: Trajectory
     raw_waypoints: int
@@ -66,6 +67,7 @@ class PathPlan(NamedTuple):
     attempts: int
     path_time_s: float
     path_checks: int
+    path_cpu_s: float
 
 
 class PrecontactResult(NamedTuple):
@@ -141,7 +143,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
     T = s.phases.precontact_end_s
     v_max, a_max = edges.v_max, edges.a_max
     edges.deadline = deadline.at
-    t0, checks0 = time.perf_counter(), edges.checker.checks
+    t0, cpu0, checks0 = time.perf_counter(), time.process_time(), edges.checker.checks
     trajectory, raw_waypoints, stats, attempts, path, doing = None, 0, None, 0, None, "planning"
     # Raw planner edges are held to the average speed only (see planner.py); a path whose shortcuts and
     # retiming still break a limit is re-planned from the next derived seed, deterministically.
@@ -180,7 +182,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
             "robot.limits.acceleration_max_rad_s2."
         )
     return PathPlan(trajectory, raw_waypoints, stats, attempts, time.perf_counter() - t0,
-                    edges.checker.checks - checks0)
+                    edges.checker.checks - checks0, time.process_time() - cpu0)
 
 
 def plan_precontact(s: Scenario, *, timeout_s: float = 10.0, on_step: StepCallback | None = None

@@ -39,12 +39,16 @@ class SpaceTimePath(NamedTuple):
 
 
 class PlannerStats(NamedTuple):
+    """One RRT-Connect solve: whether it found a path, its wall time (s) and this process's CPU time in it (s),
+    the trees' vertices, the collision passes and motions checked."""
+
     solved: bool
     planning_time_s: float
     states: int  # vertices of both trees
     collision_checks: int
     checks_per_s: float
     motions_checked: int
+    planning_cpu_s: float
 
 
 class _StateCheck(ob.StateValidityChecker):
@@ -119,15 +123,15 @@ def plan_space_time(
     planner.setProblemDefinition(pdef)
     planner.setup()
     checks0, motions0 = edges.checker.checks, edges.counters.motions
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     status = planner.solve(ob.timedPlannerTerminationCondition(timeout_s))
-    elapsed = time.perf_counter() - t0
+    elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
     solved = bool(status) and pdef.hasExactSolution()
     data = ob.PlannerData(si)
     planner.getPlannerData(data)
     checks = edges.checker.checks - checks0
     stats = PlannerStats(solved, elapsed, int(data.numVertices()), checks, checks / max(elapsed, 1e-9),
-                         edges.counters.motions - motions0)
+                         edges.counters.motions - motions0, cpu)
     if not solved:
         return None, stats
     path = pdef.getSolutionPath()

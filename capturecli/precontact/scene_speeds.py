@@ -77,6 +77,15 @@ class SceneSpeeds:
         i1 = int(np.searchsorted(self._breaks, t1_s, side="left"))
         return self._table[i0:max(i1, i0) + 1].max(axis=0)
 
+    def for_pairs(self, pair_body: Array) -> SceneSpeeds:
+        """The same bounds indexed by pair: column k is the bound of pair k's body (0 for geoms that never move
+        by themselves, pair_body == len(names))."""
+        out = object.__new__(SceneSpeeds)
+        out.names = [f"pair {k}" for k in range(len(pair_body))]
+        out._breaks, out.constant = self._breaks, self.constant
+        out._table = np.column_stack([self._table, np.zeros(len(self._table))])[:, pair_body]
+        return out
+
     def body_max_m_s(self) -> Array:
         """(n_bodies,) m/s: each body's largest bound at any time."""
         return self._table.max(axis=0)

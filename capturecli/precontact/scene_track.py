@@ -64,9 +64,12 @@ class SceneTrack:
         """(n, B, 3) m: the bodies' positions at instants t_s (n,) within [0, t_end_s] (s)."""
         t = np.asarray(t_s, dtype=float)
         g = self._grid
-        k = np.minimum(np.maximum(np.searchsorted(g, t, side="right") - 1, 0), len(g) - 2)
         p = np.empty((len(t), len(self._bodies), 3))
-        p[:, self._fixed] = self._table[k] + (t - g[k])[:, None, None] * self._slope[k]
+        if len(g) == 2:  # every fixed body moves linearly all along
+            p[:, self._fixed] = self._table[0] + (t - g[0])[:, None, None] * self._slope[0]
+        else:
+            k = np.minimum(np.maximum(np.searchsorted(g, t, side="right") - 1, 0), len(g) - 2)
+            p[:, self._fixed] = self._table[k] + (t - g[k])[:, None, None] * self._slope[k]
         for b in self.turning:
             p[:, b] = self._pose(b, t)[0]
         return p

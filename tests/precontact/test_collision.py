@@ -122,10 +122,13 @@ def test_many_states_at_once_are_the_states_one_by_one(obstacle_scenario, checke
     one_by_one = np.stack([checker.slack(qi, ti) for qi, ti in zip(q, t, strict=True)])
     np.testing.assert_array_equal(batch, one_by_one)
     assert np.any(batch < checker.far_slack_m)  # some pairs were near
-    # stop_below: stops at the first state below, and returns the rows up to it
-    first = int(np.argmax(batch.min(axis=1) < 0.05))
-    if batch.min(axis=1)[first] < 0.05:
-        np.testing.assert_array_equal(checker.slacks(q, t, stop_below=0.05), batch[: first + 1])
+    # stop_below: stops at the first state below, and returns the rows before it
+    first = int(np.argmax(batch.min(axis=1) < 0.005))
+    assert batch.min(axis=1)[first] < 0.005
+    np.testing.assert_array_equal(checker.slacks(q, t, stop_below=0.005), batch[:first])
+    # pairs: the same columns, the others left out
+    cols = np.array([3, 40, 7, 200])
+    np.testing.assert_array_equal(checker.slacks(q, t, pairs=cols), batch[:, cols])
 
 
 def test_reported_contacts_have_coal_distances(obstacle_scenario, checker) -> None:
