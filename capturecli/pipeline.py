@@ -2,8 +2,11 @@
 
 Order: optimise-postcontact (post.mcap), plan-precontact (pre.mcap), simulate-contact (sim.mcap, reads
 both), replay (capture.rrd, reads whatever exists). A stage is up to date when the manifest
-`pipeline.json` in the directory records the same tool version, scenario hash, stage parameters and input
-artifacts (by content digest) for an artifact whose digest still matches; anything else reruns it.
+`pipeline.json` in the directory records the same tool version, hash of the scenario fields the stage
+reads (its artifact kind's `reads`: a `description` edit reruns nothing, a `simulation.timestep_s` edit
+reruns only simulate-contact and replay), parameters that determine its result (`--method`; not
+`--timeout`) and input artifacts (by content digest) for an artifact whose bytes still match; anything else
+reruns it. The directory is locked while a run writes into it (a second run into it is refused).
 """
 
 from __future__ import annotations
@@ -12,13 +15,18 @@ import hashlib
 import json
 import time
 from collections.abc import Callable, Sequence
+from functools import partial
 from pathlib import Path
 from typing import Any, Literal, NamedTuple
 
-from capturecli import __version__
+from capturecli import __version__, interrupts
+from capturecli.artifacts.digest import result_params
+from capturecli.artifacts.kinds import POSTCONTACT_TRAJECTORY, PRECONTACT_PLAN, SIMULATION_LOG, ArtifactKind
 from capturecli.errors import BadInput, CaptureError, Infeasible, StageFailed
+from capturecli.fileio import ensure_output_dir, locked_dir, remove_stale_partials
 from capturecli.jsonio import to_jsonable, write_json_atomic
-from capturecli.scenario import Scenario, scenario_hash
+from capturecli.scenario import Scenario
+from capturecli.scenario.projection import projection_hash
 
 StageName = Literal["optimise-postcontact", "plan-precontact", "simulate-contact", "replay"]
 STAGES: tuple[StageName, ...] = ("optimise-postcontact", "plan-precontact", "simulate-contact", "replay")
@@ -26,6 +34,11 @@ ARTIFACTS: dict[str, str] = {"optimise-postcontact": "post.mcap", "plan-preconta
                              "simulate-contact": "sim.mcap", "replay": "capture.rrd"}
 REQUIRES: dict[str, tuple[str, ...]] = {"simulate-contact": ("plan-precontact", "optimise-postcontact")}
 MANIFEST = "pipeline.json"
+# What each stage's result depends on (its artifact kind's `reads` and `run_params`; replay: everything)
+STAGE_KINDS: dict[str, ArtifactKind] = {
+    "optimise-postcontact": POSTCONTACT_TRAJECTORY, "plan-precontact": PRECONTACT_PLAN,
+    "simulate-contact": SIMULATION_LOG, "replay": ArtifactKind("recording", 1, "capture replay"),
+}
 Status = Literal["ok", "up to date", "infeasible", "failed", "skipped"]
 
 
@@ -99,11 +112,12 @@ def _run_pre(s: Scenario, out_dir: Path, o: RunOptions, inputs: list[Path]) -> d
     return dict(result.plan.summary)
 
 
-def _run_sim(s: Scenario, out_dir: Path, o: RunOptions, inputs: list[Path]) -> dict[str, Any]:
+def _run_sim(s: Scenario, out_dir: Path, o: RunOptions, inputs: list[Path],
+             progress: Callable[[float], None] | None = None) -> dict[str, Any]:
     from capturecli.contact.stage import run_simulate_contact
 
     r = run_simulate_contact(s, out_dir / ARTIFACTS["plan-precontact"], out_dir / ARTIFACTS["optimise-postcontact"],
-                             out_dir / ARTIFACTS["simulate-contact"], command="capture run")
+                             out_dir / ARTIFACTS["simulate-contact"], command="capture run", progress=progress)
     if not r.metrics.success:
         raise StageFailed(f"the capture failed: {r.metrics.failure}")
     return dict(r.summary)
@@ -127,7 +141,9 @@ DEFAULT_OPTIONS = RunOptions()
 
 def _discard(out_dir: Path, stage: str, manifest: dict[str, Any]) -> None:
     """Remove a stage's old artifact and manifest entry (after it failed or could not run)."""
-    (out_dir / ARTIFACTS[stage]).unlink(missing_ok=True)
+    old = out_dir / ARTIFACTS[stage]
+    if old.is_symlink() or old.is_file():  # never a directory (or a FIFO) that happens to have the name
+        old.unlink()
     manifest.pop(stage, None)
 
 
@@ -139,24 +155,32 @@ def run_stages(
     options: RunOptions = DEFAULT_OPTIONS,
     force: bool = False,
     on_stage: Callable[[str], None] | None = None,
+    on_sim_progress: Callable[[float], None] | None = None,
 ) -> list[StageOutcome]:
     """Run `stages` (in pipeline order) of scenario `s` into out_dir. Never raises for a stage's failure:
-    it is recorded in the stage's outcome, and a stage whose inputs are missing is skipped."""
+    it is recorded in the stage's outcome, and a stage whose inputs are missing is skipped.
+    `on_sim_progress(t_s)` follows the simulation's scenario time."""
     unknown = [st for st in stages if st not in STAGES]
     if unknown:
         raise BadInput(f"unknown stage(s) {unknown}; stages are {list(STAGES)}.")
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise BadInput(f"{out}: cannot create the output directory ({e.strerror}).") from None
+    out = ensure_output_dir(out_dir)
+    with locked_dir(out, "capture run"):
+        return _run_locked(s, out, stages, options, force, on_stage, on_sim_progress)
+
+
+def _run_locked(s: Scenario, out: Path, stages: Sequence[str], options: RunOptions, force: bool,
+                on_stage: Callable[[str], None] | None, on_sim_progress: Callable[[float], None] | None
+                ) -> list[StageOutcome]:
     manifest = _load_manifest(out)
+    for name in (*ARTIFACTS.values(), MANIFEST):  # what a run killed with SIGKILL left, even if up to date now
+        remove_stale_partials(out / name)
     outcomes: list[StageOutcome] = []
     # The artifact each earlier stage left in this run (None: none usable); stages not run here use what
     # the directory holds.
     produced: dict[str, Path | None] = {st: (out / ARTIFACTS[st] if (out / ARTIFACTS[st]).is_file() else None)
                                         for st in STAGES if st not in stages}
     for stage in [st for st in STAGES if st in stages]:
+        interrupts.check()  # a signal a native library swallowed still stops the run here
         if on_stage is not None:
             on_stage(stage)
         artifact = out / ARTIFACTS[stage]
@@ -168,9 +192,17 @@ def run_stages(
             produced[stage] = None
             continue
         inputs = [produced[r] for r in STAGES[:STAGES.index(stage)]] if stage == "replay" else []
-        digests = {p.name: content_digest(p) for p in ([produced[r] for r in REQUIRES.get(stage, ())] + inputs) if p}
-        key = {"tool_version": __version__, "scenario_hash": scenario_hash(s), "params": options.params(stage),
-               "inputs": digests}
+        try:
+            digests = {p.name: content_digest(p)
+                       for p in ([produced[r] for r in REQUIRES.get(stage, ())] + inputs) if p}
+        except CaptureError as e:  # a damaged input artifact left by an earlier run
+            outcomes.append(StageOutcome(stage, "failed", f"{e.label}: {e}", 0.0, None, {}, e.exit_code))
+            _discard(out, stage, manifest)
+            produced[stage] = None
+            continue
+        kind = STAGE_KINDS[stage]
+        key = {"tool_version": __version__, "inputs_hash": projection_hash(s, kind.reads),
+               "params": result_params(options.params(stage), kind.run_params), "inputs": digests}
         entry = manifest.get(stage, {})
         if (not force and artifact.is_file() and all(entry.get(k) == to_jsonable(v) for k, v in key.items())
                 and entry.get("artifact_sha256") == file_digest(artifact)):
@@ -182,7 +214,8 @@ def run_stages(
         status: Status = "ok"
         message, summary, code = "", {}, 0
         try:
-            summary = RUNNERS[stage](s, out, options, [p for p in inputs if p is not None])
+            runner = partial(_run_sim, progress=on_sim_progress) if stage == "simulate-contact" else RUNNERS[stage]
+            summary = runner(s, out, options, [p for p in inputs if p is not None])
         except Infeasible as e:
             status, message, code = "infeasible", e.message, e.exit_code
         except CaptureError as e:

@@ -32,7 +32,12 @@ def impedance_force_input(F_r: Array, F_rd: Array) -> Array:
 
 def _expm(A: Array) -> Array:
     """Matrix exponential of a small matrix by scaling and squaring a 20-term Taylor series (accurate to
-    rounding for the 3x3 blocks here; scipy's expm costs ~7 ms a call on this machine)."""
+    rounding for the 3x3 blocks here, tests/contact/test_impedance.py).
+
+    Why not scipy.linalg.expm, which computes the same (to 3e-14 here) in about the same time (setup
+    only; bench/bench_spatial.py): the closed-loop capture amplifies last-bit differences in these gains,
+    and switching moved the simulated figures of the shipped scenarios by 0.1-3 % (box slip 0.1180 ->
+    0.1216 mm; so does scaling Phi by 1 + 2.2e-16), where the project holds results equal to 1e-12."""
     norm = float(np.abs(A).sum(axis=1).max())
     k = max(0, int(np.ceil(np.log2(norm))) + 1) if norm > 0.5 else 0
     B = A / 2.0**k

@@ -12,9 +12,16 @@ from typing import Annotated, Literal, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 from pydantic import Field, model_validator
+from scipy.spatial.transform import Rotation, Slerp
 
 from capturecli.scenario.base import Model, NonNegativeFloat, Pose, Vec3
-from capturecli.spatial import Array, rotation_exp, rotation_from_rpy, rotation_log
+from capturecli.spatial import Array, rotation_from_rpy
+from capturecli.yamlio import FieldProblems
+
+MAX_WAYPOINTS = 1000
+MIN_WAYPOINT_GAP_S = 1e-3  # a finer table is no motion a planner or a controller step can follow
+MAX_BODY_SPEED_M_S = 100.0  # linear speed of any scenario body (m/s); angular: MAX_BODY_SPEED_RAD_S
+MAX_BODY_SPEED_RAD_S = 100.0
 
 
 class Poses(NamedTuple):
@@ -36,6 +43,7 @@ class _WaypointTable(NamedTuple):
     P: Array  # (k, 3)
     R: Array  # (k, 3, 3)
     rel: Array  # (k - 1, 3) rotation vector of each segment, in the segment's start frame
+    slerp: Slerp  # the orientation at any time within the waypoints' span
     fixed_orientation: bool
 
 
@@ -65,6 +73,13 @@ class ConstantVelocityMotion(Model):
     pose: Pose
     velocity_m_s: Vec3
 
+    @model_validator(mode="after")
+    def _speed(self) -> ConstantVelocityMotion:
+        speed = float(np.linalg.norm(self.velocity_m_s))
+        if speed > MAX_BODY_SPEED_M_S:
+            raise FieldProblems([(("velocity_m_s",), f"speed {speed:.4g} m/s; at most {MAX_BODY_SPEED_M_S:g} m/s")])
+        return self
+
     def pose_at(self, t_s: ArrayLike) -> Poses:
         t = _times(t_s)
         p = self.pose.p[None, :] + t[:, None] * np.asarray(self.velocity_m_s)[None, :]
@@ -89,7 +104,7 @@ class WaypointMotion(Model):
     after the last it holds the last one."""
 
     type: Literal["waypoints"] = "waypoints"
-    waypoints: Annotated[list[Waypoint], Field(min_length=2)]
+    waypoints: Annotated[list[Waypoint], Field(min_length=2, max_length=MAX_WAYPOINTS)]
 
     @model_validator(mode="after")
     def _times_increase(self) -> WaypointMotion:
@@ -100,6 +115,18 @@ class WaypointMotion(Model):
                     f"waypoint times must increase strictly; waypoint {i} has t_s={times[i]} "
                     f"after t_s={times[i - 1]}"
                 )
+            if times[i] - times[i - 1] < MIN_WAYPOINT_GAP_S:
+                raise FieldProblems([(("waypoints", i, "t_s"), f"waypoints {i - 1} and {i} are "
+                                      f"{times[i] - times[i - 1]:.3g} s apart; at least {MIN_WAYPOINT_GAP_S:g} s")])
+        tab = self._table
+        dt = np.diff(tab.times)
+        v = np.linalg.norm(np.diff(tab.P, axis=0), axis=1) / dt
+        w = np.linalg.norm(tab.rel, axis=1) / dt
+        if v.max() > MAX_BODY_SPEED_M_S or w.max() > MAX_BODY_SPEED_RAD_S:
+            k = int(np.argmax(np.maximum(v / MAX_BODY_SPEED_M_S, w / MAX_BODY_SPEED_RAD_S)))
+            raise FieldProblems([(("waypoints", k + 1), f"between waypoints {k} and {k + 1} the body moves at "
+                                  f"{v[k]:.4g} m/s and {w[k]:.4g} rad/s; at most {MAX_BODY_SPEED_M_S:g} m/s and "
+                                  f"{MAX_BODY_SPEED_RAD_S:g} rad/s")])
         return self
 
     @cached_property
@@ -108,8 +135,10 @@ class WaypointMotion(Model):
         times = np.array([w.t_s for w in self.waypoints])
         P = np.array([w.position_m for w in self.waypoints], dtype=float)
         Rw = rotation_from_rpy(np.array([w.rpy_rad for w in self.waypoints], dtype=float))
-        rel = rotation_log(np.einsum("nji,njk->nik", Rw[:-1], Rw[1:]))  # R_k^T R_{k+1} as rotation vectors
-        return _WaypointTable(times, P, Rw, rel, bool(np.all(rel == 0.0)))
+        rots = Rotation.from_matrix(Rw)
+        rel = (rots[:-1].inv() * rots[1:]).as_rotvec()  # R_k^T R_{k+1} as rotation vectors
+        fixed = all(w.rpy_rad == self.waypoints[0].rpy_rad for w in self.waypoints)
+        return _WaypointTable(times, P, Rw, np.zeros_like(rel) if fixed else rel, Slerp(times, rots), fixed)
 
     def _segments(self, t: Array) -> tuple[Array, Array]:
         times = self._table.times
@@ -124,7 +153,7 @@ class WaypointMotion(Model):
         p = tab.P[k] + s[:, None] * (tab.P[k + 1] - tab.P[k])
         if tab.fixed_orientation:
             return Poses(p, np.repeat(tab.R[:1], t.size, axis=0))
-        return Poses(p, tab.R[k] @ rotation_exp(s[:, None] * tab.rel[k]))
+        return Poses(p, tab.slerp(np.clip(t, tab.times[0], tab.times[-1])).as_matrix())
 
     def twist_at(self, t_s: ArrayLike) -> Twists:
         t = _times(t_s)

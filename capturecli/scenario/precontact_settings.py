@@ -1,12 +1,11 @@
 """Scenario section `precontact`: pre-contact planning settings (paper section II).
 
 Every field that sets how much work or memory the stage takes has a bound, so that a valid scenario cannot
-ask for an unbounded amount; what the bounds allow together is checked against a stated budget when the
-scenario is validated (`precontact_work_problems`, with the estimate in the message):
-
-- re-check samples: phases.precontact_end_s x recheck_rate_hz + 1 <= RECHECK_SAMPLES_MAX (each sample holds
-  every body's pose and every pair's distance in memory and costs one distance pass over all pairs);
-- IK solves: 2 arms x palm_rolls x ik_seeds <= IK_SOLVES_MAX (each one up to 200 Newton steps).
+ask for an unbounded amount. What the bounds allow together is checked against a stated budget when the
+scenario is validated: the re-check's samples (phases.precontact_end_s x recheck_rate_hz + 1) with the
+scenario's other work in capturecli/scenario/budget.py, and here (`precontact_work_problems`, with the
+estimate in the message) the posture search's IK solves: 2 arms x palm_rolls x ik_seeds <= IK_SOLVES_MAX
+(each one up to 200 Newton steps).
 
 The planner's own work (motion checks) is bounded by the stage's --timeout; edge_resolution_m and
 planner_range bound how finely one motion can be cut (at most the travel of a motion over the resolution).
@@ -25,7 +24,6 @@ if TYPE_CHECKING:
 
 Fraction = Annotated[float, Field(gt=0.0, le=1.0)]
 
-RECHECK_SAMPLES_MAX = 200_000  # about 20 s of pre-contact at 10 kHz, or 200 s at 1 kHz
 IK_SOLVES_MAX = 2_048
 
 
@@ -70,21 +68,10 @@ class PrecontactConfig(Model):
     )
 
 
-def recheck_samples(s: Scenario) -> int:
-    """How many states the re-check measures: every 1 / recheck_rate_hz over the pre-contact phase, and T."""
-    return int(s.phases.precontact_end_s * s.precontact.recheck_rate_hz) + 2
-
-
 def precontact_work_problems(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
     """The stage's work estimated from the scenario, against the budgets of the module docstring."""
     cfg = s.precontact
     out: list[tuple[tuple[str | int, ...], str]] = []
-    n = recheck_samples(s)
-    if n > RECHECK_SAMPLES_MAX:
-        out.append((("precontact", "recheck_rate_hz"),
-                    f"the re-check would measure {n:,} states ({s.phases.precontact_end_s:g} s of pre-contact at "
-                    f"{cfg.recheck_rate_hz:g} Hz), beyond the budget of {RECHECK_SAMPLES_MAX:,}; lower the rate to "
-                    f"at most {RECHECK_SAMPLES_MAX / s.phases.precontact_end_s:.4g} Hz"))
     solves = 2 * cfg.palm_rolls * cfg.ik_seeds
     if solves > IK_SOLVES_MAX:
         out.append((("precontact", "ik_seeds"),

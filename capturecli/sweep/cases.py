@@ -12,8 +12,9 @@ from typing import Any, NamedTuple
 import numpy as np
 from pydantic import ValidationError
 
+from capturecli.data import resolve_input
 from capturecli.errors import BadInput
-from capturecli.scenario import Scenario, load_scenario
+from capturecli.scenario import Scenario, load_scenario, scenario_hash
 from capturecli.sweep.model import Parameter, Sweep
 from capturecli.sweep.paths import PathError, set_path
 from capturecli.yamlio import load_model
@@ -64,6 +65,20 @@ def case_id(index: int, inputs: dict[str, Any]) -> str:
     return f"{index:04d}-{digest}"
 
 
+def case_key(case: Case, stages: list[str], metrics: list[str]) -> str:
+    """What a finished row answers to: the tool version, the case's whole scenario (the base scenario's
+    content with the inputs applied; its name and description aside), the stages and the metrics. A row
+    whose key differs is stale (the base scenario, the sweep's stages or metrics, or the tool changed) and
+    the case runs again (its stages' artifacts are reused where still up to date)."""
+    from capturecli import __version__
+
+    what = scenario_hash(case.scenario.model_copy(update={"name": "", "description": ""})) \
+        if case.scenario is not None else f"invalid: {case.error}"
+    text = json.dumps({"tool_version": __version__, "case_id": case.case_id, "scenario": what,
+                       "stages": list(stages), "metrics": list(metrics)}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
 def _target_value(v: Any, scale: float, offset: float) -> Any:
     """value * scale + offset for numbers (ints stay ints when unscaled, for integer fields)."""
     if isinstance(v, bool) or not isinstance(v, (int, float)):
@@ -82,10 +97,14 @@ def _apply(base: dict[str, Any], sweep: Sweep, inputs: dict[str, Any]) -> dict[s
 
 
 def load_sweep(path: str | Path) -> tuple[Sweep, Scenario]:
-    """Read a sweep file and its base scenario; check that every target path exists. Raises BadInput."""
+    """Read a sweep file and its base scenario (a file relative to the sweep file, else a shipped scenario of
+    that name); check that every target path exists. Raises BadInput."""
     p = Path(path)
     sweep = load_model(p, Sweep, what="sweep")
-    base = load_scenario(p.parent / sweep.base)
+    base_path = p.parent / sweep.base
+    if not base_path.exists():  # a shipped scenario's name (as `capture examples` writes sweeps)
+        base_path = resolve_input(Path(sweep.base), "scenario")
+    base = load_scenario(base_path)
     data = base.model_dump(mode="json")
     for i, par in enumerate(sweep.parameters):
         probe = _values(par)[0] if par.uniform is None else par.uniform.low

@@ -76,8 +76,8 @@ def test_truncated_and_garbage_files_are_refused(tmp_path: Path, default_scenari
     data = p.read_bytes()
     (tmp_path / "cut.mcap").write_bytes(data[: len(data) // 2])
     (tmp_path / "junk.mcap").write_bytes(b"not an mcap file at all" * 10)
-    for name in ("cut.mcap", "junk.mcap"):
-        with pytest.raises(BadInput, match="not a complete MCAP artifact"):
+    for name, why in (("cut.mcap", "cut short"), ("junk.mcap", "not an MCAP artifact")):
+        with pytest.raises(BadInput, match=why):
             open_artifact(tmp_path / name)
         r = run_cli("inspect", str(tmp_path / name))
         assert r.returncode == 2 and "Traceback" not in r.stderr and name in r.stderr
@@ -89,7 +89,7 @@ def test_wrong_kind_version_scenario_and_foreign_mcap(tmp_path: Path, default_sc
     with pytest.raises(BadInput, match="expected a simulation-log artifact"):
         open_artifact(p, kind="simulation-log")
     other = default_scenario.model_copy(update={"seed": 3})
-    with pytest.raises(BadInput, match="not from the given scenario"):
+    with pytest.raises(BadInput, match="differs from the given scenario"):
         open_artifact(p, scenario=other)
     old = tmp_path / "old.mcap"
     with ArtifactWriter(old, ArtifactKind("precontact-plan", 99, "x"), default_scenario):

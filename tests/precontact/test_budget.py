@@ -20,7 +20,8 @@ from capturecli.precontact.recheck import recheck
 from capturecli.precontact.timing import RestToRestTrajectory
 from capturecli.robot.model import load_dual_arm
 from capturecli.scenario import Scenario, load_scenario, scenario_from_text
-from capturecli.scenario.precontact_settings import IK_SOLVES_MAX, RECHECK_SAMPLES_MAX
+from capturecli.scenario.budget import MAX_RECHECK_SAMPLES
+from capturecli.scenario.precontact_settings import IK_SOLVES_MAX
 from tests.helpers import SCENARIOS, run_cli
 from tests.precontact.helpers import q_init
 
@@ -52,11 +53,12 @@ def test_size_driving_fields_are_bounded(default_scenario, field, value, expecte
 def test_work_beyond_the_budget_is_refused_with_the_estimate(default_scenario) -> None:
     long = default_scenario.model_dump(mode="json")
     long["precontact"]["recheck_rate_hz"] = 10_000.0
-    long["phases"] = {"precontact_end_s": 30.0, "contact_end_s": 35.0, "postcontact_end_s": 40.0}
+    long["phases"] = {"precontact_end_s": 200.0, "contact_end_s": 205.0, "postcontact_end_s": 210.0}
     with pytest.raises(BadInput) as err:
         scenario_from_text(yaml.safe_dump(long), "<test>")
     text = str(err.value)
-    assert "precontact.recheck_rate_hz" in text and "300,002 states" in text and f"{RECHECK_SAMPLES_MAX:,}" in text
+    assert "precontact.recheck_rate_hz" in text and "2,000,001 re-check samples" in text
+    assert f"{MAX_RECHECK_SAMPLES:,}" in text
     with pytest.raises(BadInput) as err:
         scenario_from_text(_with(default_scenario, precontact__ik_seeds=64, precontact__palm_rolls=36), "<test>")
     assert "4,608 IK solves" in str(err.value) and f"{IK_SOLVES_MAX:,}" in str(err.value)
