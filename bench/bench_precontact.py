@@ -29,7 +29,7 @@ import numpy as np
 from precontact_baseline import STEP_RAD, baseline_checker, plan_baseline
 from precontact_cases import CASES, Case
 
-from capturecli.errors import StageFailed
+from capturecli.errors import Infeasible, StageFailed
 from capturecli.precontact.collision import SceneChecker
 from capturecli.precontact.deadline import Deadline
 from capturecli.precontact.edges import scenario_edge_checker
@@ -98,8 +98,11 @@ def _impossible(case: Case, timeout_s: float) -> None:
     try:
         plan_precontact(s, timeout_s=timeout_s)
         verdict = "PLANNED (expected: impossible)"
+    except Infeasible as e:
+        verdict = ("refused as impossible (exit 3)" if e.message.startswith("impossible")
+                   else f"INFEASIBLE: {e.message[:80]}")
     except StageFailed as e:
-        verdict = "refused as impossible" if e.message.startswith("impossible") else f"FAILED: {e.message[:80]}"
+        verdict = f"FAILED (expected: impossible): {e.message[:80]}"
     print(f"| {case.name} | {verdict} in {time.perf_counter() - t0:.2f} s (whole stage) |", flush=True)
 
 

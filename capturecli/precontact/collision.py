@@ -9,9 +9,11 @@ pairs farther away are known to be at least that far. The *slack* of a pair at a
 its distance minus its clearance; the motion checks (edges.py) space their states by it.
 
 Distances are exact up to the measured tolerance because MuJoCo's multi-contact CCD is switched off in the
-checking model: with it on, cylinder pairs (the palm plate, the force sensor, the bases) report distances up
-to 0.6 mm too large near contact and up to 0.13 m too large within a 0.3 m margin (measured against coal and
-`mj_geomDistance`); with it off, within 0.001 mm (tests/precontact/test_collision.py). The scene's state at
+checking model: with it on (MuJoCo's default), pairs with a cylinder (the palm plate, the force sensor, the
+bases) report distances up to 2.4 mm too large along planned trajectories and up to 46 mm too large on random
+states within the look-ahead (74.3 mm for a true 28.2 mm); with it off, at most 1.3e-6 m off coal's, every pair
+type, near contact and far (bench/study_distance_errors.py; tests/precontact/test_collision.py re-measures
+it). The scene's state at
 many instants is built with numpy in one go, so the per-state loop only copies arrays and calls MuJoCo.
 """
 

@@ -23,7 +23,7 @@ from capturecli.artifacts.precontact_plan import (
     write_palm_channels,
     write_plan_channels,
 )
-from capturecli.errors import StageFailed
+from capturecli.errors import Infeasible, StageFailed
 from capturecli.fileio import check_output_path
 from capturecli.precontact.arrival import ArrivalBlocked, blocked_arrival
 from capturecli.precontact.collision import SceneChecker
@@ -120,10 +120,10 @@ def _limits_text(v_max: Array, a_max: Array) -> str:
             f"{a_max.min():.3g}-{a_max.max():.3g} rad/s^2")
 
 
-def _impossible(s: Scenario, proof: ArrivalBlocked, v_max: Array, a_max: Array) -> StageFailed:
+def _impossible(s: Scenario, proof: ArrivalBlocked, v_max: Array, a_max: Array) -> Infeasible:
     T = s.phases.precontact_end_s
     gap = (f"{proof.distance_m:.4f} m apart" if proof.distance_m >= 0 else f"{-proof.distance_m:.4f} m deep")
-    return StageFailed(
+    return Infeasible(
         f"impossible within the acceleration limits: at t = {proof.t_blocked_s:.2f} s the pre-contact posture is "
         f"blocked ({proof.geom_a} and {proof.geom_b}, {gap}), and so is every configuration from which the arms "
         f"could still arrive there at rest by T = {T:g} s, {proof.window_s:.2f} s later, with "
@@ -188,7 +188,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
 def plan_precontact(s: Scenario, *, timeout_s: float = 10.0, on_step: StepCallback | None = None
                     ) -> PrecontactResult:
     """Plan the pre-contact motion of scenario `s` (paper section II). Raises StageFailed on failure (TimedOut
-    if the stage's timeout ran out, naming the step)."""
+    if the stage's timeout ran out, naming the step), Infeasible when arrival in time is proven impossible."""
     deadline = Deadline(timeout_s)
     step = on_step or (lambda _: None)
     cfg = s.precontact

@@ -13,8 +13,8 @@ distance changes by at most how far the robot geom's points move plus how far th
   (scene_speeds.py, local in time).
 
 The checker measures distances (collision.py); their error against exact geometry is measured (MuJoCo's
-convex pipeline with multi-contact CCD off: at most 0.001 mm, tests/precontact/test_collision.py), and every
-slack is reduced by `DISTANCE_TOLERANCE_M`, ten times that.
+convex pipeline with multi-contact CCD off: at most 1.3e-6 m, bench/study_distance_errors.py,
+tests/precontact/test_collision.py), and every slack is reduced by `DISTANCE_TOLERANCE_M`, 7.7 times that.
 """
 
 from __future__ import annotations
@@ -30,8 +30,9 @@ if TYPE_CHECKING:
     from capturecli.precontact.pairs import PairPolicy
     from capturecli.robot.scene import MjScene
 
-# Measured: |MuJoCo - coal| <= 1e-6 m for every pair type of the checking model at distances up to 0.3 m
-# (tests/precontact/test_collision.py re-measures it); the slack of every checked distance gives up ten times it.
+# Measured: |MuJoCo - coal| <= 1.3e-6 m for every pair type of the checking model within the look-ahead, on
+# random states and along plans (bench/study_distance_errors.py; tests/precontact/test_collision.py asserts
+# < 2e-6 m); the slack of every checked distance gives up 1e-5 m, 7.7 times the largest error measured.
 DISTANCE_TOLERANCE_M = 1e-5
 SYMMETRY_TOL_M = 1e-9
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from capturecli.errors import StageFailed
+from capturecli.errors import Infeasible
 from capturecli.precontact.arrival import blocked_arrival, box_blocked, reach_box_rad
 from capturecli.precontact.collision import SceneChecker
 from capturecli.precontact.edges import scenario_edge_checker
@@ -73,7 +73,7 @@ def test_no_proof_where_a_configuration_in_the_box_is_free(late) -> None:
 
 
 def test_the_stage_says_impossible_at_once_without_timeout_advice() -> None:
-    with pytest.raises(StageFailed) as err:
+    with pytest.raises(Infeasible) as err:
         plan_precontact(load_scenario(LATE), timeout_s=60.0)
     message = err.value.message
     assert message.startswith("impossible within the acceleration limits: at t = 9.")

@@ -51,7 +51,7 @@ def test_plan_precontact_writes_the_plan(tmp_path: Path) -> None:
         ("late", "impossible within the acceleration limits"),
     ],
 )
-def test_failures_exit_1_and_write_nothing(tmp_path: Path, scenario: str, message: str) -> None:
+def test_failures_exit_1_or_3_and_write_nothing(tmp_path: Path, scenario: str, message: str) -> None:
     default = load_scenario(SCENARIOS / "paper_va_5kg.yaml")
     path, extra = {
         "vb": (SCENARIOS / "paper_fig8_f30_s1.yaml", ["--timeout", "120"]),
@@ -67,7 +67,7 @@ def test_failures_exit_1_and_write_nothing(tmp_path: Path, scenario: str, messag
     out_dir = tmp_path / "out"
     out_dir.mkdir()
     r = run_cli("plan-precontact", str(path), "-o", str(out_dir / "pre.mcap"), *extra)
-    assert r.returncode == 1, (r.stdout, r.stderr)
+    assert r.returncode == (3 if scenario == "late" else 1), (r.stdout, r.stderr)  # 3: infeasible, proven
     err = " ".join(r.stderr.split())
     assert message in err and "Traceback" not in r.stderr
     if scenario == "late":

@@ -68,13 +68,13 @@ def test_distances_are_exact_within_the_tolerance_for_every_pair_type(obstacle_s
             seen[kinds[p]] += 1
     assert {("CAPSULE", "CYLINDER"), ("CYLINDER", "BOX"), ("CYLINDER", "CYLINDER"), ("CAPSULE", "BOX"),
             ("CAPSULE", "CAPSULE"), ("CYLINDER", "PLANE")} <= set(seen)
-    assert max(worst.values()) < 0.2 * DISTANCE_TOLERANCE_M, dict(worst)  # measured: 1.1e-6 m, cylinders
+    assert max(worst.values()) < 0.2 * DISTANCE_TOLERANCE_M, dict(worst)  # measured: up to 1.3e-6 m, cylinders
 
 
 def test_multi_contact_ccd_would_misplace_cylinder_distances(obstacle_scenario, checker) -> None:
     """Why the checker switches MuJoCo's multi-contact CCD off: with it, cylinder pairs (the palm plate, the
-    force sensor, the bases) report distances up to millimetres too large within the look-ahead (and up to
-    0.13 m with a 0.3 m look-ahead on every pair)."""
+    force sensor, the bases) report distances millimetres too large within the look-ahead (up to 46 mm on random
+    states, 2.4 mm along plans: bench/study_distance_errors.py)."""
     s = obstacle_scenario
     coal_scene = CoalScene(s, checker.policy)
     m, d = checker.model, checker.scene.new_data()
