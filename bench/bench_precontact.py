@@ -71,7 +71,7 @@ def _median(runs: list[Run], field: str) -> float:
     return statistics.median(vals) if vals else float("nan")
 
 
-def _solvable(case: Case, seeds: int, timeout_s: float, stage: bool) -> None:
+def _solvable(case: Case, seeds: int, timeout_s: float, stage: bool) -> tuple[list[Run], list[Run]]:
     ours, base, wall = [], [], []
     for seed in range(seeds):
         s = case.build().model_copy(update={"seed": seed})
@@ -90,6 +90,16 @@ def _solvable(case: Case, seeds: int, timeout_s: float, stage: bool) -> None:
           f"({co_cpu / cb_cpu:.2f}) | {co:.0f} | {cb:.0f} | {co / cb:.2f} | {path * 1e3:.1f} | {path / pb:.2f} "
           f"({path_cpu / cb_cpu:.2f}) | {path_checks / cb:.2f} | "
           + (f"{statistics.median(wall):.2f} s |" if wall else "- |"), flush=True)
+    return ours, base
+
+
+def _pooled(ours: list[Run], base: list[Run], ratios: list[float]) -> None:
+    """Every seed of every solvable case together: medians and their ratio, and the median per-case ratio."""
+    (po, pb), (co, cb) = ((_median(ours, f), _median(base, f)) for f in ("planning_s", "checks"))
+    (qo, qb) = (_median(ours, "planning_cpu_s"), _median(base, "planning_cpu_s"))
+    print(f"| all cases pooled | {sum(r.solved for r in ours)}/{len(ours)} | {sum(r.solved for r in base)}/{len(base)} "
+          f"| {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} ({qo / qb:.2f}) | {co:.0f} | {cb:.0f} | {co / cb:.2f} | "
+          f"median of the per-case planning ratios {statistics.median(ratios):.2f} | | | |", flush=True)
 
 
 def _impossible(case: Case, timeout_s: float) -> None:
@@ -120,9 +130,15 @@ def main() -> None:
           "capture checks | baseline checks | ratio | capture path (ms) | path / baseline planning (CPU) | "
           "path checks / baseline | whole stage |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    all_ours, all_base, ratios = [], [], []
     for case in cases:
         if case.solvable:
-            _solvable(case, args.seeds, args.timeout, args.stage)
+            ours, base = _solvable(case, args.seeds, args.timeout, args.stage)
+            all_ours += ours
+            all_base += base
+            ratios.append(_median(ours, "planning_s") / _median(base, "planning_s"))
+    if ratios:
+        _pooled(all_ours, all_base, ratios)
     for case in cases:
         if not case.solvable:
             _impossible(case, args.timeout)
