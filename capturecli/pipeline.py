@@ -25,6 +25,7 @@ from capturecli.artifacts.kinds import POSTCONTACT_TRAJECTORY, PRECONTACT_PLAN, 
 from capturecli.errors import BadInput, CaptureError, Infeasible, StageFailed
 from capturecli.fileio import ensure_output_dir, locked_dir, remove_stale_partials
 from capturecli.jsonio import to_jsonable, write_json_atomic
+from capturecli.precontact.deadline import DEFAULT_TIMEOUT_S
 from capturecli.scenario import Scenario
 from capturecli.scenario.projection import projection_hash
 
@@ -59,7 +60,7 @@ class RunOptions(NamedTuple):
     """The stage parameters a run can change (all else comes from the scenario)."""
 
     method: Literal["optimal", "naive"] = "optimal"
-    timeout_s: float = 10.0
+    timeout_s: float = DEFAULT_TIMEOUT_S  # plan-precontact's whole stage (s)
 
     def params(self, stage: str) -> dict[str, Any]:
         return {"optimise-postcontact": {"method": self.method},

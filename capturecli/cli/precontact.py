@@ -21,6 +21,7 @@ from capturecli.cli.common import (
 from capturecli.cli.progress import stage_progress
 from capturecli.errors import BadInput
 from capturecli.fileio import check_output_path
+from capturecli.precontact.deadline import DEFAULT_TIMEOUT_S
 from capturecli.scenario import load_scenario
 
 if TYPE_CHECKING:
@@ -61,7 +62,7 @@ def _summary_table(result: PrecontactResult, output: Path) -> Table:
 def plan_precontact(
     scenario: ScenarioArg,
     output: OutputOpt = Path("pre.mcap"),
-    timeout: TimeoutOpt = 10.0,
+    timeout: TimeoutOpt = DEFAULT_TIMEOUT_S,
     json_out: JsonOpt = False,
     quiet: QuietOpt = False,
 ) -> None:

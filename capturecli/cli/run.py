@@ -12,6 +12,7 @@ from capturecli.cli.common import JsonOpt, QuietOpt, ScenarioArg, err_console, r
 from capturecli.cli.progress import stage_progress
 from capturecli.errors import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INFEASIBLE, EXIT_NO_SPACE
 from capturecli.pipeline import STAGES, RunOptions, StageOutcome, run_stages
+from capturecli.precontact.deadline import DEFAULT_TIMEOUT_S
 from capturecli.scenario import load_scenario
 
 _STYLE = {"ok": "green", "up to date": "cyan", "infeasible": "yellow", "failed": "red", "skipped": "dim"}
@@ -70,8 +71,9 @@ def run(
     method: Annotated[Literal["optimal", "naive"], typer.Option(
         "--method", metavar="optimal|naive",
         help="Post-contact trajectory: optimal, or the paper's naive baseline.")] = "optimal",
-    timeout: Annotated[float, typer.Option("--timeout", min=0.001, metavar="SECONDS",
-                                           help="Planner time limit (s).")] = 10.0,
+    timeout: Annotated[float, typer.Option(
+        "--timeout", min=0.001, metavar="SECONDS",
+        help="Time limit of plan-precontact's whole stage (s).")] = DEFAULT_TIMEOUT_S,
     stages: Annotated[list[str] | None, typer.Option(
         "--stage", metavar="STAGE", help=f"Run only these stages (repeatable): {', '.join(STAGES)}.")] = None,
     force: Annotated[bool, typer.Option("--force", help="Rerun stages whose artifacts are up to date.")] = False,

@@ -8,6 +8,10 @@ import time
 
 from capturecli.errors import StageFailed
 
+# The default --timeout of plan-precontact (s). It bounds the whole stage (about 1-3 s on a quiet machine here:
+# the posture search, planning and the 1 kHz re-check), with room for a shared, loaded machine.
+DEFAULT_TIMEOUT_S = 60.0
+
 
 class TimedOut(StageFailed):
     """The stage's timeout ran out; the message names the step and what it had done."""

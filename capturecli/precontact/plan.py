@@ -27,7 +27,7 @@ from capturecli.errors import Infeasible, StageFailed
 from capturecli.fileio import check_output_path
 from capturecli.precontact.arrival import ArrivalBlocked, blocked_arrival
 from capturecli.precontact.collision import SceneChecker
-from capturecli.precontact.deadline import Deadline
+from capturecli.precontact.deadline import DEFAULT_TIMEOUT_S, Deadline
 from capturecli.precontact.edges import EdgeChecker, scenario_edge_checker
 from capturecli.precontact.pairs import PairPolicy
 from capturecli.precontact.planner import PlannerStats, plan_space_time
@@ -185,7 +185,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
                     edges.checker.checks - checks0, time.process_time() - cpu0)
 
 
-def plan_precontact(s: Scenario, *, timeout_s: float = 10.0, on_step: StepCallback | None = None
+def plan_precontact(s: Scenario, *, timeout_s: float = DEFAULT_TIMEOUT_S, on_step: StepCallback | None = None
                     ) -> PrecontactResult:
     """Plan the pre-contact motion of scenario `s` (paper section II). Raises StageFailed on failure (TimedOut
     if the stage's timeout ran out, naming the step), Infeasible when arrival in time is proven impossible."""
@@ -279,8 +279,8 @@ def _summary(s: Scenario, posture: PrecontactPosture, path: PathPlan, samples: J
     }
 
 
-def run_plan_precontact(s: Scenario, output: str | Path, *, timeout_s: float = 10.0, command: str | None = None,
-                        on_step: StepCallback | None = None) -> PrecontactResult:
+def run_plan_precontact(s: Scenario, output: str | Path, *, timeout_s: float = DEFAULT_TIMEOUT_S,
+                        command: str | None = None, on_step: StepCallback | None = None) -> PrecontactResult:
     """The stage: check the output location, plan, then write the precontact-plan artifact."""
     check_output_path(output)
     result = plan_precontact(s, timeout_s=timeout_s, on_step=on_step)

@@ -11,6 +11,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from bench.study_distance_errors import errors as distance_errors
 from capturecli.errors import StageFailed
 from capturecli.precontact.collision import SceneChecker
 from capturecli.precontact.plan import plan_precontact
@@ -71,33 +72,14 @@ def test_distances_are_exact_within_the_tolerance_for_every_pair_type(obstacle_s
     assert max(worst.values()) < 0.2 * DISTANCE_TOLERANCE_M, dict(worst)  # measured: up to 1.3e-6 m, cylinders
 
 
-def test_multi_contact_ccd_would_misplace_cylinder_distances(obstacle_scenario, checker) -> None:
+def test_multi_contact_ccd_would_misplace_cylinder_distances(obstacle_scenario) -> None:
     """Why the checker switches MuJoCo's multi-contact CCD off: with it, cylinder pairs (the palm plate, the
-    force sensor, the bases) report distances millimetres too large within the look-ahead (up to 46 mm on random
-    states, 2.4 mm along plans: bench/study_distance_errors.py)."""
-    s = obstacle_scenario
-    coal_scene = CoalScene(s, checker.policy)
-    m, d = checker.model, checker.scene.new_data()
-    index = {(p.geom_a, p.geom_b): k for k, p in enumerate(checker.policy.checked)}
-    m.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
-    try:
-        worst = 0.0
-        q, t = _states(s, 60)
-        for qi, ti in zip(q, t, strict=True):
-            set_robot(checker.scene, d, qi)
-            set_env(checker.scene, d, s, float(ti))
-            mujoco.mj_kinematics(m, d)
-            mujoco.mj_collision(m, d)
-            true = coal_scene.pair_distances(qi, ti)
-            best: dict[int, float] = {}
-            for c in d.contact[: d.ncon]:
-                a, b = m.geom(c.geom1).name, m.geom(c.geom2).name
-                k = index.get((a, b), index.get((b, a)))
-                best[k] = min(best.get(k, np.inf), c.dist)
-            worst = max([worst] + [best[k] - true[k] for k in best if true[k] > 0.0])
-    finally:
-        m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
-    assert worst > 20 * DISTANCE_TOLERANCE_M  # measured: about 1 mm over these 60 states
+    force sensor, the bases) report distances millimetres off within the look-ahead (up to 46 mm on random
+    states, 2.4 mm along plans: bench/study_distance_errors.py), and only those pairs."""
+    q, t = _states(obstacle_scenario, 60)
+    worst, _ = distance_errors(obstacle_scenario, q, t, ccd=True)
+    assert max(w.error_m for w in worst.values()) > 20 * DISTANCE_TOLERANCE_M  # measured: millimetres
+    assert all(w.error_m < 0.2 * DISTANCE_TOLERANCE_M for kind, w in worst.items() if "CYLINDER" not in kind)
 
 
 def test_verdict_matches_coal_distances(obstacle_scenario, checker) -> None:
