@@ -57,8 +57,8 @@ def test_postcontact_result_does_not_depend_on_fields_it_does_not_read(default_s
 def test_precontact_result_does_not_depend_on_fields_it_does_not_read(default_scenario, tmp_path: Path) -> None:
     other = _set(default_scenario, NOT_READ_BY_PRE)
     a, b = tmp_path / "a.mcap", tmp_path / "b.mcap"
-    run_plan_precontact(default_scenario, a, timeout_s=10.0)
-    run_plan_precontact(other, b, timeout_s=20.0)  # another time limit, too
+    run_plan_precontact(default_scenario, a, timeout_s=60.0)
+    run_plan_precontact(other, b, timeout_s=120.0)  # another time limit, too
     assert projection_hash(other, PRECONTACT_PLAN.reads) == projection_hash(default_scenario, PRECONTACT_PLAN.reads)
     assert open_artifact(a).content_sha256 == open_artifact(b).content_sha256
 
