@@ -20,7 +20,6 @@ from capturecli.closedloop.precontact_motion import PrecontactMotion, Tail
 from capturecli.precontact.edges import scenario_edge_checker
 from capturecli.precontact.planner import plan_space_time
 from capturecli.precontact.shortcut import rebalance_times, shortcut
-from capturecli.precontact.timing import RestToRestTrajectory
 from capturecli.spatial import Array
 
 if TYPE_CHECKING:
@@ -69,7 +68,7 @@ def replan_tail(s: Scenario, checker: SceneChecker, motion: PrecontactMotion, ro
         return done(None, f"no re-plan from t = {t0:.2f} s within {stats.collision_checks} collision checks "
                     f"({stats.states} states, {stats.planning_time_s:.2f} s)")
     path = rebalance_times(shortcut(path, edges, cfg.shortcut_rounds, np.random.default_rng(seed)), edges)
-    trajectory = RestToRestTrajectory(path.t_s, path.q_rad)
+    trajectory = edges.law.trajectory(path.t_s, path.q_rad)
     if not trajectory.within_limits(edges.v_max, edges.a_max):
         return done(None, "the re-planned path cannot be timed within the joint acceleration limits")
     return done(Tail(t0, trajectory, start.qd_rad_s[0], start.qdd_rad_s2[0], min(FADE_S, T - t0)), "")

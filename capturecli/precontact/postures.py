@@ -28,6 +28,7 @@ from capturecli.spatial import Array
 
 if TYPE_CHECKING:
     from capturecli.precontact.collision import SceneChecker
+    from capturecli.precontact.deadline import Deadline
     from capturecli.scenario.models import Scenario
 
 TWO_PI = 2.0 * np.pi
@@ -53,6 +54,20 @@ class PrecontactPosture(NamedTuple):
     T_world_object: pin.SE3
     candidates: dict[str, int]
     solutions: dict[str, list[tuple[float, Array]]] | None = None
+
+
+class PoseError(NamedTuple):
+    """How far a palm is from its target: position (m) and rotation angle (rad)."""
+
+    position_m: float
+    angle_rad: float
+
+
+def pose_error(reached: pin.SE3, target: pin.SE3) -> PoseError:
+    """The palm's position and orientation errors with respect to its target."""
+    rel = reached.inverse() * target
+    return PoseError(float(np.linalg.norm(target.translation - reached.translation)),
+                     float(np.linalg.norm(pin.log3(rel.rotation))))
 
 
 class _Solution(NamedTuple):
@@ -94,7 +109,7 @@ def shoulder_distance_m(arms: DualArm, arm: str, p_world_m: Array) -> float:
     return float(np.linalg.norm(p_world_m - data.oMi[arms.model.getJointId(f"{arm}_shoulder_pan")].translation))
 
 
-def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: float, best_error: float
+def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: float, best: PoseError | None
                  ) -> StageFailed:
     T = s.phases.precontact_end_s
     where = np.round(target.translation, 3).tolist()
@@ -102,8 +117,10 @@ def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: flo
         why = (f"its palm target {where} m is {dist:.2f} m from the shoulder, beyond the arm's reach of "
                f"{reach:.2f} m")
     else:
+        closest = ("" if best is None else f"; the closest IK solution leaves the palm {best.position_m:.3g} m and "
+                   f"{best.angle_rad:.3g} rad from it")
         why = (f"its palm target {where} m is {dist:.2f} m from the shoulder (reach {reach:.2f} m) but no "
-               f"IK solution within the joint limits reaches it (best pose error {best_error:.3g})")
+               f"IK solution within the joint limits reaches it{closest}")
     return StageFailed(
         f"the {arm} arm cannot reach its pre-contact posture at T = {T:g} s: {why}. The object will then be at "
         f"{np.round(object_placement_at(s, T).translation, 3).tolist()} m; move the arm bases, the object's "
@@ -112,7 +129,7 @@ def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: flo
 
 
 def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Array, rng: np.random.Generator,
-                   starts: list[tuple[float, Array]] | None = None) -> list[_Solution]:
+                   deadline: Deadline | None, starts: list[tuple[float, Array]] | None = None) -> list[_Solution]:
     cfg, lim = s.precontact, s.robot.limits
     lo, hi = np.asarray(lim.position_min_rad), np.asarray(lim.position_max_rad)
     sl = arms.q_slice[arm]
@@ -124,7 +141,7 @@ def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Arr
     reach = reach_bound_m(arms, arm)
     dist = shoulder_distance_m(arms, arm, target(rolls[0]).translation)  # the roll turns the palm in place
     if dist > reach:
-        raise _unreachable(s, arm, target(rolls[0]), dist, reach, np.inf)
+        raise _unreachable(s, arm, target(rolls[0]), dist, reach, None)
     if starts is None:
         seeds = [q0] + [rng.uniform(-np.pi, np.pi, 12) for _ in range(cfg.ik_seeds - 1)]
         tries = [(float(roll), seed) for roll in rolls for seed in seeds]
@@ -135,17 +152,22 @@ def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Arr
             seed[sl] = q_arm
             tries.append((roll, seed))
     found: list[_Solution] = []
-    best_error = np.inf
-    for roll, seed in tries:
-        r = solve_palm_ik(arms, arm, target(roll), seed, lim, tol=IK_TOL)
-        best_error = min(best_error, r.error)
+    best_error, best = np.inf, None
+    for i, (roll, seed) in enumerate(tries):
+        if deadline is not None:
+            deadline.check("the pre-contact posture search", f"IK of the {arm} arm: {i} of {len(tries)} solves done")
+        goal = target(roll)
+        r = solve_palm_ik(arms, arm, goal, seed, lim, tol=IK_TOL)
+        if r.error < best_error:
+            best_error = r.error
+            best = pose_error(palm_placement(arms, arms.new_data(), r.q_rad, arm), goal)
         if not r.converged:
             continue
         q_arm = closest_turn(r.q_rad[sl], q0[sl], lo, hi)
         if not any(np.abs(q_arm - f.q_arm).max() < 1e-6 for f in found):
             found.append(_Solution(q_arm, roll, float(np.linalg.norm(q_arm - q0[sl]))))
     if not found:
-        raise _unreachable(s, arm, target(rolls[0]), dist, reach, best_error)
+        raise _unreachable(s, arm, target(rolls[0]), dist, reach, best)
     return sorted(found, key=lambda f: f.distance_rad)
 
 
@@ -182,12 +204,13 @@ def _smallest_singular_value(arms: DualArm, arm: str, q_arm: Array) -> float:
     return float(np.linalg.svd(palm_jacobian(arms, arms.new_data(), q, arm), compute_uv=False)[-1])
 
 
-def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, *, T_world_object: pin.SE3 | None = None,
-                       q_ref_rad: Array | None = None, min_singular_value: float = 0.0,
+def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, deadline: Deadline | None = None, *,
+                       T_world_object: pin.SE3 | None = None, q_ref_rad: Array | None = None,
+                       min_singular_value: float = 0.0,
                        accept: Callable[[Array, dict[str, PalmGrasp]], bool] | None = None,
                        starts: dict[str, list[tuple[float, Array]]] | None = None) -> PrecontactPosture:
     """q_T for scenario `s`. Raises StageFailed naming the arm and distance if a palm target is out of reach,
-    or the closest colliding pair if every posture is in collision at T.
+    or the closest colliding pair if every posture is in collision at T; TimedOut if `deadline` passes.
 
     T_world_object: where the object is at T (default: where it rides the platform to); q_ref_rad: the
     posture to stay close to (default: the start); min_singular_value: leave out IK solutions whose palm
@@ -199,7 +222,8 @@ def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, *, T_w
     T_w_o = object_placement_at(s, T) if T_world_object is None else T_world_object
     q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad] if q_ref_rad is None else np.asarray(q_ref_rad)
     rng = np.random.default_rng(s.seed)
-    sols = {arm: _arm_solutions(s, arms, arm, T_w_o, q0, rng, None if starts is None else starts[arm]) for arm in ARMS}
+    sols = {arm: _arm_solutions(s, arms, arm, T_w_o, q0, rng, deadline, None if starts is None else starts[arm])
+            for arm in ARMS}
     solutions = {arm: [(f.roll_rad, f.q_arm) for f in found] for arm, found in sols.items()}
     if min_singular_value > 0.0:
         sols = {arm: [f for f in found if _smallest_singular_value(arms, arm, f.q_arm) >= min_singular_value]
@@ -211,7 +235,9 @@ def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, *, T_w
     combos = sorted(((a, b) for a in sols["left"] for b in sols["right"]),
                     key=lambda ab: ab[0].distance_rad ** 2 + ab[1].distance_rad ** 2)
     rejected = 0
-    for left, right in combos:
+    for k, (left, right) in enumerate(combos):
+        if deadline is not None and k % 64 == 0:
+            deadline.check("the pre-contact posture search", f"{k} of {len(combos)} posture pairs checked at T")
         q = np.r_[left.q_arm, right.q_arm]
         if not checker.is_clear(q, T):
             continue

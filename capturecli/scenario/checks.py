@@ -11,6 +11,7 @@ import numpy as np
 
 from capturecli.scenario.budget import budget_problems
 from capturecli.scenario.models import face_outward_normal
+from capturecli.scenario.precontact_settings import precontact_work_problems
 from capturecli.yamlio import FieldProblems
 
 if TYPE_CHECKING:
@@ -28,6 +29,7 @@ def check_scenario(s: Scenario) -> None:
     problems += _postcontact_limits(s)
     problems += _contact_schedule(s)
     problems += _world_keeps_object_on_platform(s)
+    problems += precontact_work_problems(s)
     if not problems:  # the estimate needs a consistent timing
         problems += budget_problems(s)
     if problems:
