@@ -152,7 +152,8 @@ def test_shell_completion_installs_and_completes(tmp_path: Path) -> None:
     assert script.is_file() and "_CAPTURE_COMPLETE" in script.read_text()
     assert str(script) in (tmp_path / ".bashrc").read_text()
     runner = CliRunner()
-    for words, cword, expected in (("capture ru", "1", ["run"]), ("capture run paper_v", "2", ["paper_va_5kg"]),
+    for words, cword, expected in (("capture ru", "1", ["run"]),
+                                   ("capture run paper_v", "2", ["paper_va_5kg", "paper_va_5kg_cosim"]),
                                    ("capture sweep paper_fig", "2", ["paper_fig7", "paper_fig8"])):
         r = runner.invoke(app, [], prog_name="capture", env={"_CAPTURE_COMPLETE": "complete_bash",
                                                              "COMP_WORDS": words, "COMP_CWORD": cword})

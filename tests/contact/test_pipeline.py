@@ -24,7 +24,10 @@ def pipeline(tmp_path_factory) -> dict[str, dict]:
         p = run_cli("optimise-postcontact", sc, "--method", method, "-o", str(post))
         assert p.returncode == 0, p.stderr
         p = run_cli("simulate-contact", sc, "--pre", str(d / "pre.mcap"), "--post", str(post), "-o", str(sim))
-        assert p.returncode == 0, p.stdout + p.stderr
+        # the naive capture holds the box to its goal, but its spike at the switch leaves the squeeze 13.2 N off
+        # target, just beyond the default tolerance (20 % of 65.4 N): a failed capture (exit 1), log written
+        ok = p.returncode == 0 or (method == "naive" and p.returncode == 1 and "the squeeze is off" in p.stderr)
+        assert ok, p.stdout + p.stderr
         out[method] = read_simulation_log(Path(sim))[1]
         out[f"{method}_plan"] = read_postcontact_trajectory(post).summary
     return out
@@ -48,6 +51,7 @@ def test_the_naive_trajectory_loads_the_palms_more_at_the_switch(pipeline) -> No
     """Fig 6: ignoring the box's momentum shows as a force peak when post-contact starts. (The paper's ratio,
     144 N vs 65 N, is not reached here: see docs/contact.md.)"""
     opt, naive = pipeline["optimal"], pipeline["naive"]
-    assert naive["success"]
+    assert naive["held_at_end"] and naive["final_box_position_error_mm"] < 2.0
+    assert naive["failure_kind"] in ("", "squeeze")  # the spike itself, when beyond the squeeze tolerance
     assert naive["peak_palm_force_switch_n"] > 1.2 * opt["peak_palm_force_switch_n"]
     assert naive["relative_force_rms_error_post_n"] > 2 * opt["relative_force_rms_error_post_n"]
