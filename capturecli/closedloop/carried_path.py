@@ -35,6 +35,7 @@ import pinocchio as pin
 from capturecli.contact.references import palm_roll
 from capturecli.robot.grasp import palm_in_object
 from capturecli.robot.ik import solve_palm_ik
+from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import DualArm, palm_jacobian
 from capturecli.spatial import Array, rotation_from_rpy
 
@@ -44,7 +45,6 @@ if TYPE_CHECKING:
     from capturecli.precontact.collision import SceneChecker
     from capturecli.scenario import Scenario
 
-ARMS = ("left", "right")
 CONTACT_STEP_S = 0.5  # the box riding the platform moves little: a sample every half second
 POST_STEP_S = 0.25  # the carried box: four samples a second (V-A lifts 0.2 m in 5 s: 1 cm apart)
 IK_STEP_RAD = 0.05  # small Newton steps stay on the branch (as retarget.py)

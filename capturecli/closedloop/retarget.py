@@ -27,6 +27,7 @@ from capturecli.closedloop.carried_path import CARRY_MIN_SINGULAR_VALUE, carried
 from capturecli.closedloop.precontact_motion import Correction, PrecontactMotion
 from capturecli.closedloop.replan import replan_tail
 from capturecli.robot.ik import solve_palm_ik
+from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import DualArm, palm_jacobian, palm_placement
 from capturecli.scenario.motion import Poses
 from capturecli.spatial import Array, rotation_exp
@@ -36,7 +37,6 @@ if TYPE_CHECKING:
     from capturecli.precontact.collision import SceneChecker
     from capturecli.scenario import Scenario
 
-ARMS = ("left", "right")
 IK_TOLERANCE = 1e-7  # m and rad (log6 norm): far below the re-target tolerance
 # Small Newton steps keep the solution on the current posture's IK branch (a correction of centimetres; a
 # large step near a wrist singularity can jump to another branch, seen as a 1.6 rad wrist turn).
@@ -233,18 +233,18 @@ class Retargeter:
                      ) -> tuple[Array | None, dict[str, pin.SE3], str]:
         """A new pre-contact posture for the object at T_W_O (the planner's posture search, nearest the current
         one), its grasps, or None and why."""
-        from capturecli.errors import StageFailed
-        from capturecli.precontact.postures import precontact_posture
-
         last = self._searched
         if last is not None and np.linalg.norm(last[0].translation - T_W_O.translation) <= self.cfg.tolerance_m:
             return last[1], last[2], last[3]  # the search (seconds) answers the same for the same object
-        out = self._search(T_W_O, q_final, precontact_posture, StageFailed, predict)
+        out = self._search(T_W_O, q_final, predict)
         self._searched = (T_W_O, *out)
         return out
 
-    def _search(self, T_W_O: pin.SE3, q_final: Array, precontact_posture, StageFailed,  # noqa: ANN001, N803
-                predict: ObjectPrediction) -> tuple[Array | None, dict[str, pin.SE3], str]:
+    def _search(self, T_W_O: pin.SE3, q_final: Array, predict: ObjectPrediction
+                ) -> tuple[Array | None, dict[str, pin.SE3], str]:
+        from capturecli.errors import StageFailed
+        from capturecli.precontact.postures import precontact_posture
+
         tried = [0]
 
         def carries(q: Array, grasps: dict) -> bool:  # noqa: ANN001
