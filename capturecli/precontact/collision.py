@@ -99,6 +99,8 @@ class SceneChecker:
         gb = np.array([probe.model.geom(pairs[k].geom_b).id for k in sp], dtype=int)
         self._spheres = (sp, ga, gb, probe.model.geom_rbound[ga] + probe.model.geom_rbound[gb]
                          + self.clearance_m[sp] + self.tolerance_m)  # (pairs, geom a, geom b, radii + offset)
+        self._is_sphere = np.zeros(len(pairs), dtype=bool)
+        self._is_sphere[sp] = True
 
         def own_pairs(spec: mujoco.MjSpec) -> None:
             for g in spec.geoms:
@@ -116,6 +118,8 @@ class SceneChecker:
         for k, p in enumerate(pairs):
             a, b = m.geom(p.geom_a).id, m.geom(p.geom_b).id
             self._pair_of[a, b] = self._pair_of[b, a] = k
+        self._pair_key = self._pair_of.ravel()  # the pair of geoms (a, b) at a * ngeom + b
+        self._key_weights = np.array([m.ngeom, 1], dtype=np.int32)  # contact geoms (c, 2) @ this: that index
         self._offset = self.clearance_m + self.tolerance_m
         self._valid_range = (float(self._offset.min() + self.keep_m), float(self._offset.max() + self.keep_m))
         sc = self.scene
@@ -209,17 +213,28 @@ class SceneChecker:
         itself, or the bounding spheres' gap, beyond). With stop_below (at most keep_m), stops at the first state
         whose smallest slack over all pairs is below it and returns the rows before it (fewer rows than states
         means that one was found). With pairs (indices), only those columns are returned (stop_below still looks
-        at every pair)."""
-        n = len(np.atleast_1d(t))
+        at every pair).
+
+        The planner calls this for one to a few states at a time, tens of thousands of times per plan, so the
+        per-state loop does only what must follow each MuJoCo pass (copy the contacts, the stop test) and the
+        rest is done once per call on all states together (measured: 185 us for one state before, bench/README.md)."""
+        t = np.atleast_1d(t)
+        n = t.shape[0]
         d = self.data
-        counts, dists, geoms = [], [], []
-        cols = np.arange(len(self._offset)) if pairs is None else np.asarray(pairs)
-        sp, a, b, radii = self._spheres if pairs is None else self._spheres_among(cols)
-        xpos = np.empty((n, self.model.ngeom, 3)) if len(sp) else None
+        counts: list[int] = []
+        dists: list[Array] = []
+        geoms: list[Array] = []
+        spheres = self._spheres[0].size and (pairs is None or self._is_sphere[pairs].any())
+        xpos = np.empty((n, self.model.ngeom, 3)) if spheres else None
         # A state is surely valid if its closest contact keeps the largest valid distance of any pair, surely
         # not if it keeps less than the smallest; only in between are its contacts' pairs looked up.
         lo, hi = self._valid_range
-        qpos, mpos, mquat = self._stack(np.atleast_2d(q), np.atleast_1d(t))
+        if stop_below is None:  # never stop: no state is below the lowest slack
+            lo, stop = -np.inf, -np.inf
+        else:
+            stop = stop_below
+        pair_key, offset, key_weights = self._pair_key, self._offset, self._key_weights
+        qpos, mpos, mquat = self._stack(np.atleast_2d(q), t)
         m = self.model
         kinematics, collision = mujoco.mj_kinematics, mujoco.mj_collision
         d_qpos, d_mpos, d_mquat = d.qpos, d.mocap_pos, d.mocap_quat
@@ -241,47 +256,38 @@ class SceneChecker:
             counts.append(c)
             if c:
                 con = d.contact
-                dist, geom = con.dist[:c].copy(), con.geom[:c].copy()
+                dist = con.dist[:c].copy()
+                geom = con.geom[:c].copy()
+                closest = dist.min()
+                if closest < lo or (closest < hi and (dist - offset[pair_key[geom @ key_weights]]).min() < stop):
+                    n = i
+                    counts.pop()
+                    break
                 dists.append(dist), geoms.append(geom)
-                if stop_below is not None:
-                    closest = dist.min()
-                    if closest < lo or (closest < hi and self._slack_of(dist, geom).min() < stop_below):
-                        n = i
-                        counts.pop(), dists.pop(), geoms.pop()
-                        break
-        out = np.empty((n, len(cols)))
-        if not n:
-            return out
-        out[:] = self.far_slack_m[cols]
-        if xpos is not None:
-            gap = xpos[:n, a] - xpos[:n, b]
-            out[:, sp] = np.maximum(out[:, sp], np.sqrt(np.einsum("npk,npk->np", gap, gap)) - radii)
-        if dists:
-            g = np.concatenate(geoms)
-            k = self._pair_of[g[:, 0], g[:, 1]]
-            value = np.concatenate(dists) - self._offset[k]
-            row = np.repeat(np.arange(len(counts)), counts)
-            if pairs is not None:  # to the columns asked for
-                col = self._column_of(cols)[k]
-                wanted = col >= 0
-                row, k, value = row[wanted], col[wanted], value[wanted]
-            at = (row, k)
-            out[at] = np.inf
-            np.minimum.at(out, at, value)
-        return out
+        return self._assemble(n, xpos, counts, dists, geoms, pairs)
 
-    def _column_of(self, cols: Array) -> Array:
-        """(n_pairs,) int: each pair's column among cols, or -1."""
-        where = np.full(len(self._offset), -1, dtype=int)
-        where[cols] = np.arange(len(cols))
-        return where
-
-    def _spheres_among(self, cols: Array) -> tuple[Array, Array, Array, Array]:
-        """The bounding-sphere pairs among the columns cols: their columns, geoms and radii."""
-        p, a, b, radii = self._spheres
-        col = self._column_of(cols)[p]
-        wanted = col >= 0
-        return col[wanted], a[wanted], b[wanted], radii[wanted]
+    def _assemble(self, n: int, xpos: Array | None, counts: list[int], dists: list[Array], geoms: list[Array],
+                  pairs: Array | None) -> Array:
+        """The slacks (n, columns) of `slacks` from its states' contacts (per state: how many, their distances
+        and geom pairs) and geom positions."""
+        out = np.empty((n, len(self._offset)))
+        if n:
+            out[:] = self.far_slack_m
+            if xpos is not None:
+                sp, a, b, radii = self._spheres
+                gap = xpos[:n, a] - xpos[:n, b]
+                out[:, sp] = np.maximum(out[:, sp], np.sqrt(np.add.reduce(gap * gap, axis=2)) - radii)
+            if dists:
+                # A reported contact is closer than its pair's margin, so its slack is below the far slack and the
+                # spheres' gap (a lower bound of the same distance): each pair's closest contact is its slack.
+                if n == 1:  # one state (a motion's new end): fewer calls
+                    k = self._pair_key[geoms[0] @ self._key_weights]
+                    np.minimum.at(out[0], k, dists[0] - self._offset[k])
+                else:
+                    k = self._pair_key[np.concatenate(geoms) @ self._key_weights]
+                    rows = np.repeat(np.arange(len(counts)), counts)
+                    np.minimum.at(out, (rows, k), np.concatenate(dists) - self._offset[k])
+        return out if pairs is None else out[:, pairs]
 
     def _slack_of(self, dist: Array, geom: Array) -> Array:
         return dist - self._offset[self._pair_of[geom[:, 0], geom[:, 1]]]

@@ -23,6 +23,7 @@ states start and end many motions).
 
 from __future__ import annotations
 
+import math
 import time
 from typing import TYPE_CHECKING, NamedTuple
 
@@ -61,6 +62,7 @@ for _n in range(1, MAX_PIECES + 1):
 _FRACTIONS = [np.arange(1, n) / n if n else np.zeros(0) for n in range(MAX_PIECES + 1)]  # interior points
 _ORDER = [np.argsort(_RANK[n, 1:n], kind="stable") if n else np.zeros(0, dtype=int) for n in range(MAX_PIECES + 1)]
 CACHE_STATES = 50_000  # endpoint slacks kept (oldest dropped first)
+_ZERO, _ONE = np.zeros(1), np.ones(1)  # a whole motion's ends (u and b); never written to
 
 
 class EdgeCounters(NamedTuple):
@@ -87,6 +89,7 @@ class EdgeChecker:
         self.speeds = checker.speeds
         self.pair_body = checker.pair_body
         self._pair_speeds = checker.speeds.for_pairs(checker.pair_body)
+        self._all_pairs = np.arange(len(checker.pair_body))
         self.law = law
         self.keep_m = checker.keep_m
         self.deadline = np.inf
@@ -151,65 +154,76 @@ class EdgeChecker:
         return True
 
     def _clear(self, q_a: Array, t_a: float, q_b: Array, t_b: float) -> bool:
-        """The distance-based refinement of the module docstring."""
+        """The distance-based refinement of the module docstring. Under a straight-line law with progress b
+        (timing.py), pair p's distance changes over a stretch [u_0, u_1] by at most
+        need_p = (b(u_1) - b(u_0)) reach_p + (u_1 - u_0) scene_p, reach_p = |q_b - q_a| . L_p the robot's part
+        over the whole motion and scene_p = v_p (t_b - t_a) the scene's. Written for few numpy calls per level:
+        the planner makes thousands of these checks per plan, each with one to a few states."""
         keep, dt = self.keep_m, t_b - t_a
         s_b = self.state_slack(q_b, t_b)  # the new state of a tree's extension first: most motions end there
         s_a = self.state_slack(q_a, t_a) if s_b is not None else None
         if s_a is None:
             return False
-        v_pair = self._pair_speeds.window_m_s(t_a, t_b)  # (n_pairs,) m/s
-        # The open stretches (their ends, as fractions of the motion's time, and the slacks there) and the pairs
-        # not yet known to be safe on all of them (a pair safe on every open stretch is safe throughout).
-        u0, u1 = np.zeros(1), np.ones(1)
+        dq = q_b - q_a
+        reach = np.abs(dq) @ self.lever_arms_T  # (n_pairs,) m
+        scene = dt * self._pair_speeds.window_m_s(t_a, t_b)  # (n_pairs,) m
+        progress = self.law.progress
+        # The open stretches (their ends as fractions u of the motion's time, the progress b and the slacks
+        # there) and the pairs not yet known to be safe on all of them (a pair safe on every open stretch is
+        # safe throughout).
+        u0, u1, b0, b1 = _ZERO, _ONE, _ZERO, _ONE
         s0, s1 = s_a[None, :], s_b[None, :]
-        pairs = np.arange(len(v_pair))
-        lever_T = self.lever_arms_T
+        pairs = self._all_pairs
         for _ in range(MAX_LEVELS):
-            need = self.law.travel(q_a, t_a, q_b, t_b, u0, u1) @ lever_T
-            need += np.multiply.outer((u1 - u0) * dt, v_pair)
-            ratio = need / (s0 + s1)  # > 1: not yet known to be safe on that stretch
-            keep_pairs = (ratio > 1.0).any(axis=0)
-            if not keep_pairs.any():
+            ratio = (np.multiply.outer(b1 - b0, reach) + np.multiply.outer(u1 - u0, scene)) / (s0 + s1)
+            unsafe = (ratio > 1.0).any(axis=0)  # > 1: not yet known to be safe on that stretch
+            if not unsafe.any():
                 return True
-            pairs, lever_T, v_pair = pairs[keep_pairs], lever_T[:, keep_pairs], v_pair[keep_pairs]
-            ratio, s0, s1 = ratio[:, keep_pairs], s0[:, keep_pairs], s1[:, keep_pairs]
+            if not unsafe.all():
+                pairs, reach, scene = pairs[unsafe], reach[unsafe], scene[unsafe]
+                ratio, s0, s1 = ratio[:, unsafe], s0[:, unsafe], s1[:, unsafe]
             worst = ratio.max(axis=1)
-            open_ = worst > 1.0
             # Cut each open stretch into as many equal parts as its ends' slacks ask for, and check the new
             # points coarse to fine.
-            n = np.minimum(np.maximum(np.ceil(SPLIT_FACTOR * worst[open_]), 1.0), MAX_PIECES).astype(int)
-            u0, u1, s0, s1 = u0[open_], u1[open_], s0[open_], s1[open_]
-            if len(n) == 1:  # the common case, in fewer steps
-                order, frac = _ORDER[n[0]], _FRACTIONS[n[0]]
-                um = u0[0] + (u1[0] - u0[0]) * frac
-                u_check = um[order]
+            if len(worst) == 1:  # the common case, in fewer steps
+                k = min(max(math.ceil(SPLIT_FACTOR * float(worst[0])), 1), MAX_PIECES)
+                order = _ORDER[k]
+                um = u0[0] + (u1[0] - u0[0]) * _FRACTIONS[k]
             else:
+                open_ = worst > 1.0
+                n = np.minimum(np.maximum(np.ceil(SPLIT_FACTOR * worst[open_]), 1.0), MAX_PIECES).astype(int)
+                u0, u1, b0, b1, s0, s1 = u0[open_], u1[open_], b0[open_], b1[open_], s0[open_], s1[open_]
                 owner = np.repeat(np.arange(len(n)), n - 1)
                 j = np.arange(len(owner)) - np.repeat(np.cumsum(n - 1) - (n - 1), n - 1) + 1
                 um = u0[owner] + (u1 - u0)[owner] * j / n[owner]
                 order = np.lexsort((owner, _RANK[n[owner], j]))
-                u_check = um[order]
-            got = self.checker.slacks(self.law.positions(q_a, t_a, q_b, t_b, u_check), t_a + u_check * dt,
+            bm = progress(um)
+            b_check = bm[order]
+            got = self.checker.slacks(q_a + np.multiply.outer(b_check, dq), t_a + um[order] * dt,
                                       stop_below=keep, pairs=pairs)
-            if len(got) < len(u_check):
+            if len(got) < len(order):
                 return False  # a state that is not valid (slacks stops there)
             sm = np.empty((len(um), len(pairs)))
             sm[order] = got
-            if len(n) == 1:
-                u0, u1 = np.concatenate([u0, um]), np.concatenate([um, u1])
+            if len(worst) == 1:
+                u0, u1, b0, b1 = (np.concatenate(x) for x in ((u0, um), (um, u1), (b0, bm), (bm, b1)))
                 s0, s1 = np.concatenate([s0, sm]), np.concatenate([sm, s1])
                 continue
             # The new stretches: the nodes of each open one (its ends and new points) in order, pairwise.
             base = np.cumsum(n + 1) - (n + 1)
             last = base + n
-            nodes_u, nodes_s = np.empty(last[-1] + 1), np.empty((last[-1] + 1, len(pairs)))
-            nodes_u[base], nodes_u[last], nodes_s[base], nodes_s[last] = u0, u1, s0, s1
             inner = base[owner] + j
-            nodes_u[inner], nodes_s[inner] = um, sm
-            left = np.ones(len(nodes_u), dtype=bool)
+            size = last[-1] + 1
+            nodes = []
+            for end0, end1, mid, shape in ((u0, u1, um, size), (b0, b1, bm, size), (s0, s1, sm, (size, len(pairs)))):
+                x = np.empty(shape)
+                x[base], x[last], x[inner] = end0, end1, mid
+                nodes.append(x)
+            left = np.ones(size, dtype=bool)
             left[last] = False
             left = np.flatnonzero(left)
-            u0, u1, s0, s1 = nodes_u[left], nodes_u[left + 1], nodes_s[left], nodes_s[left + 1]
+            (nu, nb, ns) = nodes
+            u0, u1, b0, b1, s0, s1 = nu[left], nu[left + 1], nb[left], nb[left + 1], ns[left], ns[left + 1]
         return False  # pragma: no cover - the depth guard (see MAX_LEVELS)
 
 

@@ -50,6 +50,8 @@ class SceneTrack:
         table = np.stack([self._pose(b, self._grid)[0] for b in fixed], axis=1) if fixed else np.zeros((2, 0, 3))
         self._table = table
         self._slope = np.diff(table, axis=0) / np.diff(self._grid)[:, None, None]  # per grid interval, m/s
+        self._intercept = table[:-1] - self._grid[:-1, None, None] * self._slope  # position = this + t slope
+        self._inner = self._grid[1:-1]
         #: orientations (B, 4) wxyz at t = 0; those of the bodies that never turn hold for all time
         self.quat_wxyz = np.array([quat_wxyz_from_rotation(self._pose(b, np.zeros(1))[1][0])
                                    for b in range(len(self._bodies))])
@@ -64,12 +66,15 @@ class SceneTrack:
         """(n, B, 3) m: the bodies' positions at instants t_s (n,) within [0, t_end_s] (s)."""
         t = np.asarray(t_s, dtype=float)
         g = self._grid
-        p = np.empty((len(t), len(self._bodies), 3))
         if len(g) == 2:  # every fixed body moves linearly all along
-            p[:, self._fixed] = self._table[0] + (t - g[0])[:, None, None] * self._slope[0]
+            fixed = self._intercept[0] + t[:, None, None] * self._slope[0]
         else:
-            k = np.minimum(np.maximum(np.searchsorted(g, t, side="right") - 1, 0), len(g) - 2)
-            p[:, self._fixed] = self._table[k] + (t - g[k])[:, None, None] * self._slope[k]
+            k = np.searchsorted(self._inner, t, side="right")  # the grid interval of each instant, clipped to [0, T]
+            fixed = self._intercept[k] + t[:, None, None] * self._slope[k]
+        if not self.turning:  # the planner's hot path: no copy
+            return fixed
+        p = np.empty((len(t), len(self._bodies), 3))
+        p[:, self._fixed] = fixed
         for b in self.turning:
             p[:, b] = self._pose(b, t)[0]
         return p

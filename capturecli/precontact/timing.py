@@ -2,11 +2,12 @@
 rest-to-rest quintic segments between timed waypoints.
 
 A time law says how the arms move between two timed waypoints: whether a segment stays within the joint
-limits and how much of them it uses, where the arms are at fractions tau of it, how far each joint travels
-over a part of it (the motion checks space their states by that; edges.py), and the trajectory through a
-sequence of waypoints. A law that does not stop at the waypoints (e.g. one ending at the object's velocity)
-implements the same methods; `travel` then bounds each joint's path length, which is more than its net
-displacement.
+limits and how much of them it uses, where the arms are at fractions tau of it, the progress along the
+straight joint-space segment at fractions of it (the motion checks space their states by how far each
+joint travels, edges.py), and the trajectory through a sequence of waypoints. The motion checks need every
+joint to follow one monotone progress b(tau) from 0 to 1 along the straight segment (joint j then travels
+exactly |dq_j| (b(tau_1) - b(tau_0)) between tau_0 and tau_1); a law that leaves the segment (e.g. one ending
+at the object's velocity) needs per-joint travel bounds there instead.
 
 The rest-to-rest quintic: between waypoints (t_a, q_a) and (t_b, q_b) the arms follow the straight joint-space
 segment with the fifth-order blend b(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5, tau = (t - t_a) / (t_b - t_a):
@@ -82,12 +83,9 @@ class TimeLaw(Protocol):
         """The largest fraction of a joint speed or acceleration limit the segment uses (<= 1: within)."""
         ...
 
-    def positions(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau: Array) -> Array:
-        """Joint positions (n, 12) rad at fractions tau (n,)."""
-        ...
-
-    def travel(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau_0: Array, tau_1: Array) -> Array:
-        """(n, 12) rad: a bound on each joint's path length between fractions tau_0 (n,) and tau_1 (n,)."""
+    def progress(self, tau: Array) -> Array:
+        """b(tau) (n,) for fractions tau (n,) in [0, 1]: the arms are at q_a + b(tau) (q_b - q_a); b is monotone,
+        b(0) = 0, b(1) = 1."""
         ...
 
     def trajectory(self, t_s: Array, q_rad: Array) -> Trajectory: ...
@@ -140,13 +138,8 @@ class RestToRestQuintic:
               a_max_rad_s2: Array) -> float:
         return segment_usage(np.asarray(q_b) - np.asarray(q_a), t_b - t_a, v_max_rad_s, a_max_rad_s2)
 
-    def positions(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau: Array) -> Array:
-        q_a = np.asarray(q_a)
-        return q_a + np.multiply.outer(_blend(np.asarray(tau, dtype=float)), np.asarray(q_b) - q_a)
-
-    def travel(self, q_a: Array, t_a: float, q_b: Array, t_b: float, tau_0: Array, tau_1: Array) -> Array:
-        dq = np.abs(np.asarray(q_b) - np.asarray(q_a))
-        return np.multiply.outer(_blend(np.asarray(tau_1, dtype=float)) - _blend(np.asarray(tau_0, dtype=float)), dq)
+    def progress(self, tau: Array) -> Array:
+        return _blend(np.asarray(tau, dtype=float))
 
     def trajectory(self, t_s: Array, q_rad: Array) -> RestToRestTrajectory:
         return RestToRestTrajectory(np.asarray(t_s, dtype=float), np.asarray(q_rad, dtype=float))

@@ -82,7 +82,7 @@ def test_the_timeout_bounds_rrt_connect_and_the_shortcuts() -> None:
     q_T = precontact_posture(s, load_dual_arm(s.robot), checker).q_rad
     with pytest.raises(TimedOut, match=r"ran out during planning \(RRT-Connect\) \(attempt 1: \d+ states, \d+ "
                                        r"collision checks, no path yet\)"):
-        plan_path(s, scenario_edge_checker(s, checker), q_init(s), q_T, Deadline(0.5))
+        plan_path(s, scenario_edge_checker(s, checker), q_init(s), q_T, Deadline(0.1))
 
 
 def test_the_timeout_bounds_the_re_check(default_scenario) -> None:

@@ -73,8 +73,9 @@ def test_sampled_peaks_match_the_limit_test_at_its_boundary() -> None:
 
 
 def test_the_time_law_interface_samples_what_it_promises() -> None:
-    """usage is the sampled peak share of the limits; positions and travel are the trajectory's (travel: the
-    summed absolute joint steps between fine samples)."""
+    """usage is the sampled peak share of the limits; the progress b(tau) places the trajectory's samples on the
+    straight segment, and each joint's travel between two fractions (the summed absolute joint steps between
+    fine samples) is |dq| (b(tau_1) - b(tau_0)), what the motion checks use (edges.py)."""
     v_max, a_max = np.full(12, 3.0), np.full(12, 4.0)
     q_a, q_b = RNG.uniform(-1.0, 1.0, 12), RNG.uniform(-1.0, 1.0, 12)
     for dt in (0.8, 2.0, 5.0):
@@ -83,8 +84,9 @@ def test_the_time_law_interface_samples_what_it_promises() -> None:
         sampled = max(np.max(np.abs(s.qd_rad_s) / v_max), np.max(np.abs(s.qdd_rad_s2) / a_max))
         assert REST_TO_REST.usage(q_a, 1.0, q_b, 1.0 + dt, v_max, a_max) == pytest.approx(sampled, rel=1e-6)
         tau = np.array([0.0, 0.3, 0.7, 1.0])
-        np.testing.assert_allclose(REST_TO_REST.positions(q_a, 1.0, q_b, 1.0 + dt, tau),
-                                   tr.sample(1.0 + tau * dt).q_rad, atol=1e-12)
+        b = REST_TO_REST.progress(tau)
+        np.testing.assert_allclose(q_a + np.outer(b, q_b - q_a), tr.sample(1.0 + tau * dt).q_rad, atol=1e-12)
+        assert b[0] == 0.0 and b[-1] == 1.0 and np.all(np.diff(REST_TO_REST.progress(np.linspace(0, 1, 1001))) >= 0)
         fine = tr.sample(1.0 + np.linspace(0.3, 0.7, 4001) * dt).q_rad
-        np.testing.assert_allclose(REST_TO_REST.travel(q_a, 1.0, q_b, 1.0 + dt, np.array([0.3]), np.array([0.7]))[0],
-                                   np.abs(np.diff(fine, axis=0)).sum(axis=0), rtol=1e-9)
+        np.testing.assert_allclose(np.abs(q_b - q_a) * (b[2] - b[1]), np.abs(np.diff(fine, axis=0)).sum(axis=0),
+                                   rtol=1e-9)
