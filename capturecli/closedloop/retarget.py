@@ -4,10 +4,12 @@ Every 1 / rate_hz while the arms approach (until settle_s before the end of pre-
 predicts where the object will be at T; the palm targets are that placement composed with the planned
 grasp (each palm's placement relative to the object). When a target has moved by more than tolerance_m
 from the current one, each arm's IK is solved from the current final posture (robot/ik.py) and the motion
-from now to T is bent by a correction (precontact_motion.py): a fifth-order blend of the posture change, so
-the command stays smooth and starts where the arms are. The bent motion is accepted only if it keeps the
-joint position, speed and acceleration limits at every control instant from now to T and is collision-free
-at every half control period against the obstacles and the estimated object and platform
+from replan_lead_s after now to T is bent by a correction (precontact_motion.py): a fifth-order blend of the
+posture change, so the command stays smooth. The lead is the decision's time budget: a real controller
+computes the decision while the arms go on with the motion they have, and the new motion takes over at its
+end (the simulation computes it between two steps and logs its wall time). The bent motion is accepted only
+if it keeps the joint position, speed and acceleration limits at every control instant from now to T and is
+collision-free at every half control period against the obstacles and the estimated object and platform
 (precontact/collision.py), within a work budget of max_checks checks. When the bend is refused, the rest of
 the motion is re-planned (replan.py) from the state replan_lead_s ahead to the new posture, and the new motion
 checked the same way; if that fails too, the current motion is kept and the refusal is an event of the run.
@@ -111,6 +113,9 @@ class Retargeter:
         self.T_O_palm = T_O_palm
         self.T = s.phases.precontact_end_s
         self.period = s.controller.period_s
+        # A decision's new motion (bend or re-plan) takes over replan_lead_s after the estimate it acts on: the
+        # time its computation may take on a real controller (the simulation computes it between two steps).
+        self._lead_rows = int(np.ceil(self.cfg.replan_lead_s / self.period - 1e-9))
         lim = s.robot.limits
         self.q_lo, self.q_hi = np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2)
         self.v_max, self.a_max = np.tile(lim.velocity_max_rad_s, 2), np.tile(lim.acceleration_max_rad_s2, 2)
@@ -157,9 +162,11 @@ class Retargeter:
         if shift <= self.cfg.tolerance_m:
             return None
         self._set_prediction(predict)
-        if self.T - t_s < self.cfg.min_gap_s:
-            return self._record(t_s, False, shift, f"too late: {self.T - t_s:.2f} s left, a correction needs "
-                                f"{self.cfg.min_gap_s:g} s", 0, wall0)
+        row_on = min(row + self._lead_rows, self.motion.plan.t_s.size - 1)  # the decision acts from here on
+        t_on = float(self.motion.plan.t_s[row_on])
+        if self.T - t_on < self.cfg.min_gap_s:
+            return self._record(t_s, False, shift, f"too late: {self.T - t_on:.2f} s left after the decision's "
+                                f"lead, a correction needs {self.cfg.min_gap_s:g} s", 0, wall0)
         q_new, why = self._same_branch(wanted, q_final)
         grasps = self.T_O_palm
         if q_new is not None and (why := self._carry(q_new, grasps, predict)):
@@ -168,10 +175,11 @@ class Retargeter:
             q_new, grasps, why2 = self._new_posture(T_W_O, q_final, predict)
             if q_new is None:
                 return self._record(t_s, False, shift, f"{why}; {why2}", 0, wall0)
-        self.motion.corrections.append(Correction(t_s, self.T, q_new - q_final))
+        self.motion.corrections.append(Correction(t_on, self.T, q_new - q_final))
         reason, checks = self._check(row)
         if not reason:
             self.T_O_palm = grasps
+            self.next_s = max(self.next_s, t_on)  # no re-target before this one has started
             return self._record(t_s, True, shift, "", checks, wall0)
         self.motion.corrections.pop()
         if not self.cfg.replan:
@@ -181,8 +189,7 @@ class Retargeter:
     def _replan(self, t_s: float, row: int, shift: float, q_new: Array, grasps: dict[str, pin.SE3], bend: str,
                 checks: int, wall0: float) -> RetargetEvent:
         """Re-plan the motion from `replan_lead_s` after now to q_new (replan.py); the decision."""
-        lead_rows = int(np.ceil(self.cfg.replan_lead_s / self.period - 1e-9))
-        row0 = row + lead_rows
+        row0 = row + self._lead_rows
         t0 = float(self.motion.plan.t_s[min(row0, self.motion.plan.t_s.size - 1)])
         if row0 >= self.motion.plan.t_s.size - 1 or self.T - t0 < self.cfg.min_gap_s:
             return self._record(t_s, False, shift, f"{bend}; too late to re-plan", checks, wall0)

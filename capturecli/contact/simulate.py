@@ -369,6 +369,8 @@ def simulate_capture(
                   "controller_steps": float(np.count_nonzero(k_ref[sl] >= 0)), "physics_s": wall_phys,
                   "assemble_s": time.perf_counter() - wall2, "sim_time_s": float(log.t_s[-1] - log.t_s[0]),
                   "physics_steps": float((steps - 1) * n_sub)}
+    if retargeting.retargeter is not None:  # the longest pre-contact decision (its budget: replan_lead_s)
+        log.timing["retarget_max_s"] = max((e.wall_s for e in retargeting.retargeter.events), default=0.0)
     return log
 
 

@@ -97,6 +97,15 @@ def run_robustness(s: Scenario, out_dir: str | Path, trials: int, *, seed: int |
     times = df["case_time_s"].to_numpy(dtype=float) if "case_time_s" in df else np.zeros(0)
     summary = {"scenario": s.name, "seed": study_seed, "trials": rate.trials, "successes": rate.successes,
                "success_rate": rate.rate, "ci95": [rate.ci_low, rate.ci_high], "failure_causes": causes,
-               "drawn": names, "median_trial_s": float(np.median(times)) if times.size else None}
+               "drawn": names, "median_trial_s": float(np.median(times)) if times.size else None,
+               "max_retarget_decision_s": _max_finite(df, "retarget_max_decision_time_s"),
+               "retarget_budget_s": s.estimation.retarget.replan_lead_s}
     write_json_atomic(out / "summary.json", summary)
     return RobustnessOutcome(df, rate, causes, summary, [parquet, csv, png, out / "summary.json"])
+
+
+def _max_finite(df: pd.DataFrame, column: str) -> float | None:
+    """The largest finite value of `column` (None if there is none)."""
+    x = df[column].to_numpy(dtype=float) if column in df else np.zeros(0)
+    x = x[np.isfinite(x)]
+    return float(x.max()) if x.size else None

@@ -91,8 +91,8 @@ class RetargetConfig(Model):
     replan: bool = Field(default=True, description="re-plan the rest of the motion (OMPL, as plan-precontact) "
                          "when bending it onto the new posture collides or breaks a joint limit")
     replan_lead_s: Annotated[float, Field(gt=0.0, le=5.0)] = Field(
-        default=0.5, description="a re-plan takes over this long after its decision (s): the time it may take "
-        "(bench/bench_closedloop.py measures what it takes)")
+        default=0.5, description="a re-target's new motion (bent or re-planned) takes over this long after its "
+        "decision (s): the time the decision may take (bench/bench_closedloop.py measures what it takes)")
     replan_max_checks: Annotated[int, Field(ge=100, le=1_000_000)] = Field(
         default=20_000, description="work budget of a re-plan's RRT-Connect: collision checks (a count, not a "
         "time, so runs are deterministic)")
