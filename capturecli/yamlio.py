@@ -284,6 +284,19 @@ def _problems(exc: ValidationError, node: yaml.Node | None) -> list[_Problem]:
     return out
 
 
+def located_problems(source: str, node: yaml.Node | None, problems: list[tuple[Loc, str]],
+                     what: str = "file") -> BadInput:
+    """A BadInput naming each problem's field path and YAML line, as validation errors do: for problems found
+    after validation (e.g. a name the file gives that a model file it points at does not have)."""
+    out = []
+    for loc, msg in problems:
+        path, n, _ = _locate(node, loc)
+        m = n.start_mark if n is not None else None
+        out.append(_Problem(_dotted(path), m and m.line + 1, m and m.column + 1, msg).render())
+    k = len(out)
+    return BadInput(f"{source}: this {what} is not valid ({k} problem{'s' if k != 1 else ''}):", details=out)
+
+
 def validate_data(data: Any, cls: type[M], source: str, node: yaml.Node | None = None, what: str = "file") -> M:
     """Validate plain data into `cls`, raising BadInput with one line per problem."""
     if not isinstance(data, dict):

@@ -1,0 +1,258 @@
+"""Load a robot file (or a shipped robot's name) into its pinocchio and MuJoCo models.
+
+Both come from the one prepared model text (capturecli/robots/source.py): pinocchio's reduced model
+(locked joints removed) and MuJoCo's model (locked joints folded away), each with a palm face frame per
+arm. Every problem is a BadInput (exit 2) naming the robot file, the field and its line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from capturecli.errors import BadInput
+from capturecli.robots import kinematics, physics
+from capturecli.robots.description import ARMS, MIN_ARM_JOINTS, ArmName, RobotDescription
+from capturecli.robots.source import ModelText, SourceProblem, prepare
+from capturecli.spatial import Array
+from capturecli.yamlio import located_problems, parse_yaml, validate_data
+
+# A model's limit at or beyond this is no limit (pinocchio's default for a joint without one is +-1.8e308).
+NO_LIMIT = 1e30
+LIMIT_FIELDS = ("position_min_rad", "position_max_rad", "speed_rad_s", "effort_nm")
+MAX_LISTED = 12
+
+
+@dataclass(frozen=True)
+class ArmLimits:
+    """One arm's limits, in its joint order (rad, rad/s, rad/s^2, N m; m and N for prismatic joints)."""
+
+    position_min: Array
+    position_max: Array
+    speed_max: Array
+    acceleration_max: Array
+    effort_max: Array
+
+
+@dataclass(frozen=True)
+class RobotArm:
+    """One arm in both models."""
+
+    joints: list[str]
+    q_index: Array  # (n,) int: where the arm's joints sit in pinocchio's q (and v)
+    palm_frame: int  # pinocchio frame id of `{arm}_palm_face`
+    mj_qpos: Array  # (n,) int: MuJoCo qpos addresses
+    mj_dof: Array  # (n,) int: MuJoCo dof addresses
+    palm_site: int  # MuJoCo site id of `{arm}_palm_face`
+    limits: ArmLimits
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A loaded robot: its description, the model file, pinocchio's reduced model and MuJoCo's model."""
+
+    description: RobotDescription
+    file: Path  # the robot file
+    source: Path  # the model file
+    kind: str  # "mjcf" or "urdf"
+    model: pin.Model
+    mj_model: mujoco.MjModel
+    mjcf: str  # MuJoCo's model as MJCF text
+    arms: dict[ArmName, RobotArm]
+    locked: dict[str, float]  # every locked joint and its value
+    joints_in_file: int  # joints of the model file (1-dof count excluded of the universe)
+
+    @property
+    def name(self) -> str:
+        return self.description.name
+
+
+def robot_path(name_or_file: str | Path) -> Path:
+    """A robot file: the path if it exists, else the shipped robot of that name (`ur5_pair`, `valkyrie`)."""
+    from capturecli.data import data_dir
+
+    p = Path(name_or_file)
+    if p.exists() or p.parent != Path("."):
+        return p
+    shipped = data_dir("robots") / f"{p.stem}.yaml"
+    if shipped.is_file():
+        return shipped
+    names = ", ".join(sorted(f.stem for f in data_dir("robots").glob("*.yaml")))
+    raise BadInput(f"{p}: no such file, and no shipped robot of that name (shipped: {names}).")
+
+
+def _listed(names: list[str]) -> str:
+    head = ", ".join(names[:MAX_LISTED])
+    return head + (f", ... ({len(names) - MAX_LISTED} more)" if len(names) > MAX_LISTED else "")
+
+
+def _check_joints(d: RobotDescription, full: kinematics.FullModel) -> dict[str, float]:
+    """Every arm joint and locked joint exists and can be what it is asked to be; returns the locked
+    joints with their values."""
+    known = list(full.joints)
+    problems: list[tuple[tuple[str | int, ...], str]] = []
+    for arm in ARMS:
+        for i, name in enumerate(d.arm(arm).joints):
+            if name not in full.joints:
+                problems.append((("arms", arm, "joints", i), f"unknown joint {name!r}; the model's joints: "
+                                 f"{_listed(known)}"))
+            elif kinematics.joint_kind(full.model, full.joints[name]) not in ("revolute", "prismatic"):
+                problems.append((("arms", arm, "joints", i), f"joint {name!r} is "
+                                 f"{kinematics.joint_kind(full.model, full.joints[name])}; an arm's joints are "
+                                 "revolute or prismatic with limits"))
+    for name in d.locked:
+        if name not in full.joints:
+            problems.append((("locked", name), f"unknown joint {name!r}; the model's joints: {_listed(known)}"))
+    in_arms = set(d.arms.left.joints) | set(d.arms.right.joints)
+    locked = dict(d.locked)
+    unlisted = [n for n in known if n not in in_arms and n not in locked]
+    if unlisted and not d.lock_unlisted:
+        problems.append((("lock_unlisted",), f"joints {_listed(unlisted)} are in no arm and not locked; lock them "
+                         "(`locked`, or lock_unlisted: true)"))
+    locked |= {n: 0.0 for n in unlisted}
+    m = full.model
+    for name, value in locked.items():
+        if name not in full.joints:
+            continue
+        j = m.joints[full.joints[name]]
+        kind = kinematics.joint_kind(m, full.joints[name])
+        loc = ("locked", name) if name in d.locked else ("lock_unlisted",)
+        if kind not in ("revolute", "prismatic", "unbounded"):
+            problems.append((loc, f"joint {name!r} is {kind}; only one-axis joints can be locked"))
+        elif kind != "unbounded" and not m.lowerPositionLimit[j.idx_q] <= value <= m.upperPositionLimit[j.idx_q]:
+            problems.append((loc, f"joint {name!r} locked at {value:g}, outside its range "
+                             f"[{m.lowerPositionLimit[j.idx_q]:g}, {m.upperPositionLimit[j.idx_q]:g}]"))
+    if problems:
+        raise SourceProblemList(problems)
+    return locked
+
+
+class SourceProblemList(Exception):
+    def __init__(self, problems: list[tuple[tuple[str | int, ...], str]]) -> None:
+        super().__init__("; ".join(m for _, m in problems))
+        self.problems = problems
+
+
+def _limits(d: RobotDescription, arm: ArmName, full: kinematics.FullModel) -> ArmLimits:
+    """The arm's limits: the description's overrides, else the model's; a limit neither gives is an error."""
+    a, m = d.arm(arm), full.model
+    idx_q = [m.joints[full.joints[n]].idx_q for n in a.joints]
+    idx_v = [m.joints[full.joints[n]].idx_v for n in a.joints]
+    own = {"position_min_rad": m.lowerPositionLimit[idx_q], "position_max_rad": m.upperPositionLimit[idx_q],
+           "speed_rad_s": m.velocityLimit[idx_v], "effort_nm": m.effortLimit[idx_v]}
+    out: dict[str, Array] = {}
+    problems = []
+    for f in LIMIT_FIELDS:
+        given = getattr(a.limits, f)
+        vals = np.array([(given[i] if given is not None and given[i] is not None else own[f][i])
+                         for i in range(len(a.joints))], dtype=float)
+        missing = [a.joints[i] for i in range(len(vals)) if not np.isfinite(vals[i]) or abs(vals[i]) >= NO_LIMIT
+                   or (f in ("speed_rad_s", "effort_nm") and vals[i] <= 0.0)]
+        if missing:
+            problems.append((("arms", arm, "limits", f), f"the model gives no {f} for {_listed(missing)}; give "
+                             "them here (one per joint)"))
+        out[f] = vals
+    lo, hi = out["position_min_rad"], out["position_max_rad"]
+    problems += [(("arms", arm, "limits", "position_min_rad", i), f"{lo[i]:g} must be below position_max_rad "
+                  f"{hi[i]:g} ({a.joints[i]})") for i in range(len(lo)) if not lo[i] < hi[i]]
+    if problems:
+        raise SourceProblemList(problems)
+    return ArmLimits(lo, hi, out["speed_rad_s"], np.asarray(a.limits.acceleration_rad_s2, dtype=float),
+                     out["effort_nm"])
+
+
+def _face(d: RobotDescription, arm: ArmName) -> pin.SE3:
+    face = d.arm(arm).palm.plate.face
+    return pin.SE3(face.R, face.p)
+
+
+def build(d: RobotDescription, file: Path) -> Robot:
+    """Both models of a validated description (`file`: the robot file, for relative paths and messages).
+    Raises SourceProblem / SourceProblemList with the field they belong to."""
+    source = (file.parent / d.source.file) if not Path(d.source.file).is_absolute() else Path(d.source.file)
+    arm_bases = {arm: (d.arm(arm).base.body, d.arm(arm).base.pose) if d.arm(arm).base else None for arm in ARMS}
+    src: ModelText = prepare(source, d.base, arm_bases)
+    full = kinematics.load_full(src)
+    locked = _check_joints(d, full)
+    limits = {arm: _limits(d, arm, full) for arm in ARMS}
+    for arm in ARMS:
+        try:
+            kinematics.add_palm_frame(full.model, d.arm(arm).palm.frame, f"{arm}_palm_face", _face(d, arm))
+        except SourceProblem as e:
+            raise SourceProblem(("arms", arm, "palm", "frame"), e.message) from None
+    model = kinematics.reduce(full, locked)
+    spec = physics.load_spec(src)
+    physics.lock_joints(spec, locked)
+    for arm in ARMS:
+        plate, face = d.arm(arm).palm.plate, _face(d, arm)
+        try:
+            physics.add_palm(spec, arm, d.arm(arm).palm.frame, face.translation, face.rotation, plate.radius_m,
+                             plate.thickness_m)
+        except SourceProblem as e:
+            raise SourceProblem(("arms", arm, "palm", "frame"), e.message) from None
+    physics.drive_arms(spec, {arm: physics.ArmDrive(
+        d.arm(arm).joints, limits[arm].position_min, limits[arm].position_max, limits[arm].speed_max,
+        limits[arm].effort_max, np.asarray(d.arm(arm).servo.kp, dtype=float), d.arm(arm).servo.damping_ratio)
+        for arm in ARMS})
+    if d.collision == "primitives":
+        physics.mesh_geoms_to_capsules(spec)
+    mj = physics.compile_spec(src, spec)
+    arms = {}
+    for arm in ARMS:
+        names = d.arm(arm).joints
+        jid = [mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_JOINT, n) for n in names]
+        arms[arm] = RobotArm(
+            joints=list(names),
+            q_index=np.array([model.joints[model.getJointId(n)].idx_q for n in names], dtype=int),
+            palm_frame=model.getFrameId(f"{arm}_palm_face"),
+            mj_qpos=np.array([mj.jnt_qposadr[j] for j in jid], dtype=int),
+            mj_dof=np.array([mj.jnt_dofadr[j] for j in jid], dtype=int),
+            palm_site=mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_SITE, f"{arm}_palm_face"),
+            limits=limits[arm],
+        )
+    return Robot(d, file, source, src.kind, model, mj, spec.to_xml(), arms, locked, len(full.joints))
+
+
+def read_description(file: Path) -> tuple[RobotDescription, object]:
+    """The robot file's validated description and its YAML node tree (for line numbers)."""
+    from capturecli.fileio import note_input
+
+    note_input(file)
+    try:
+        text = file.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise BadInput(f"{file}: no such file.") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise BadInput(f"{file}: cannot read this robot file ({e}).") from None
+    data, node = parse_yaml(text, str(file))
+    return validate_data(data, RobotDescription, str(file), node, what="robot file"), node
+
+
+@lru_cache(maxsize=8)
+def _load(file: Path, stamp: float) -> Robot:
+    d, node = read_description(file)
+    try:
+        robot = build(d, file)
+    except SourceProblem as e:
+        raise located_problems(str(file), node, [(e.loc, e.message)], what="robot file") from None  # type: ignore[arg-type]
+    except SourceProblemList as e:
+        raise located_problems(str(file), node, e.problems, what="robot file") from None  # type: ignore[arg-type]
+    for arm in ARMS:
+        if len(robot.arms[arm].joints) < MIN_ARM_JOINTS:  # pragma: no cover - the description refuses it
+            raise BadInput(f"{file}: arm {arm} has fewer than {MIN_ARM_JOINTS} joints")
+    return robot
+
+
+def load_robot(name_or_file: str | Path) -> Robot:
+    """The robot of a robot file, or of a shipped robot's name. Raises BadInput (exit 2)."""
+    file = robot_path(name_or_file).resolve()
+    try:
+        stamp = file.stat().st_mtime
+    except OSError:
+        stamp = 0.0
+    return _load(file, stamp)
