@@ -9,10 +9,12 @@ from pydantic import BaseModel
 
 from capturecli.errors import BadInput
 from capturecli.fileio import write_text_atomic
+from capturecli.robots.description import RobotDescription
 from capturecli.scenario import Scenario
 from capturecli.sweep.model import Sweep
 
-SCHEMAS: dict[str, type[BaseModel]] = {"scenario.schema.json": Scenario, "sweep.schema.json": Sweep}
+SCHEMAS: dict[str, type[BaseModel]] = {"scenario.schema.json": Scenario, "sweep.schema.json": Sweep,
+                                      "robot.schema.json": RobotDescription}
 
 
 def schema_text(model: type[BaseModel]) -> str:

@@ -79,7 +79,8 @@ def test_schema_check_and_paper_scenarios_work_from_any_folder(tmp_path: Path) -
     assert json.loads(r.stdout)["up_to_date"] is True
     r = cli("schema", "-o", "s", cwd=tmp_path)
     assert r.returncode == 0 and {p.name for p in (tmp_path / "s").iterdir()} == {"scenario.schema.json",
-                                                                                 "sweep.schema.json"}
+                                                                                 "sweep.schema.json",
+                                                                                 "robot.schema.json"}
     (tmp_path / "s" / "sweep.schema.json").write_text("{}")
     r = cli("schema", "--check", "-o", "s", cwd=tmp_path)
     assert r.returncode == 1 and "stale" in r.stderr

@@ -9,7 +9,7 @@ from pathlib import Path
 import typer
 
 from capturecli import __version__
-from capturecli.cli import basic, contact, postcontact, precontact, replay, robustness, run, sweep
+from capturecli.cli import basic, contact, postcontact, precontact, replay, robot, robustness, run, sweep
 from capturecli.cli.common import err_console
 from capturecli.errors import EXIT_FAILED, EXIT_SIGINT, CaptureError
 from capturecli.fileio import guard_inputs, written_files
@@ -63,7 +63,7 @@ def _root(
     """Plan, optimise and simulate a dual-arm robot capturing a heavy moving object."""
 
 
-for _module in (basic, postcontact, precontact, contact, replay, run, sweep, robustness):
+for _module in (basic, postcontact, precontact, contact, replay, run, sweep, robustness, robot):
     _module.register(app)
 
 

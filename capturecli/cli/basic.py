@@ -193,7 +193,8 @@ def schema(
     json_out: JsonOpt = False,
     quiet: QuietOpt = False,
 ) -> None:
-    """Write the JSON Schemas of the input files (scenario.schema.json, sweep.schema.json) from the models."""
+    """Write the JSON Schemas of the input files (scenario.schema.json, sweep.schema.json, robot.schema.json) from
+    the models."""
     from capturecli.data import data_dir
     from capturecli.schemas import stale_schemas, write_schemas
 
