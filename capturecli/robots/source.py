@@ -2,7 +2,7 @@
 
 The file (MJCF or URDF) is parsed as XML; every file it names (meshes, textures) is checked to exist and
 rewritten as an absolute path, so the text can be handed to pinocchio and MuJoCo from anywhere; the bases
-the robot file gives are written into it (a fixed body's placement; the root's, by a new root). Both
+the robot file gives are written into it (a fixed body's placement; the root's, by a new root body). Both
 libraries then load the same text: kinematics and physics come from one source.
 """
 
@@ -21,7 +21,7 @@ Loc = tuple[str | int, ...]
 Kind = Literal["mjcf", "urdf"]
 MAX_MODEL_BYTES = 64 * 1024 * 1024
 MUJOCO_MESH_SUFFIXES = (".stl", ".obj", ".msh")
-ROOT_BODY = "capture_base"  # the root added when the robot file moves the model's root
+ROOT_BODY = "capture_base"  # the body (link) that places the model's root in the world
 
 
 class SourceProblem(Exception):
@@ -160,21 +160,27 @@ def _place_urdf_link(root: ET.Element, name: str, pose: Pose, loc: Loc) -> None:
     origin.set("rpy", _xyz_rpy(pose)[1])
 
 
-def _place_root(kind: Kind, root: ET.Element, pose: Pose) -> None:
-    """Move the whole model: a new root body (MJCF) or link (URDF) at `pose` holding the old root(s)."""
-    xyz, rpy = _xyz_rpy(pose)
-    if kind == "mjcf":
-        world = root.find("worldbody")
-        if world is None:
-            return
-        quat = " ".join(f"{x:.17g}" for x in quat_wxyz_from_rotation(pose.R))
-        new = ET.Element("body", name=ROOT_BODY, pos=xyz, quat=quat)
-        for child in list(world):
-            if child.tag in ("body", "geom", "site", "frame"):
-                world.remove(child)
-                new.append(child)
-        world.insert(0, new)
+def _wrap_mjcf(root: ET.Element, pose: Pose) -> None:
+    """Hang the MJCF's world content under body `capture_base` at `pose`, itself under an identity root body
+    `capture_root`: pinocchio's MJCF parser reads one body tree and ignores its root body's own placement,
+    so the model's own root bodies must not be that root."""
+    world = root.find("worldbody")
+    if world is None:
         return
+    xyz, _ = _xyz_rpy(pose)
+    quat = " ".join(f"{x:.17g}" for x in quat_wxyz_from_rotation(pose.R))
+    outer = ET.Element("body", name=ROOT_BODY.replace("base", "root"))
+    inner = ET.SubElement(outer, "body", name=ROOT_BODY, pos=xyz, quat=quat)
+    for child in list(world):
+        if child.tag in ("body", "geom", "site", "frame", "camera"):
+            world.remove(child)
+            inner.append(child)
+    world.insert(0, outer)
+
+
+def _place_urdf_root(root: ET.Element, pose: Pose) -> None:
+    """Move the whole URDF model: a new root link `capture_base` holding the old root at `pose`."""
+    xyz, rpy = _xyz_rpy(pose)
     children = {j.find("child").get("link") for j in root.iter("joint") if j.find("child") is not None}
     roots = [link.get("name") for link in root.iter("link") if link.get("name") not in children]
     if len(roots) != 1:
@@ -196,8 +202,10 @@ def prepare(path: Path, base: Pose, arm_bases: dict[str, tuple[str, Pose] | None
         if placed is not None:
             place = _place_mjcf_body if kind == "mjcf" else _place_urdf_link
             place(root, placed[0], placed[1], ("arms", arm, "base", "body"))
-    if any(base.position_m) or any(base.rpy_rad):
-        _place_root(kind, root, base)
+    if kind == "mjcf":
+        _wrap_mjcf(root, base)
+    elif any(base.position_m) or any(base.rpy_rad):
+        _place_urdf_root(root, base)
     return ModelText(kind, path, ET.tostring(root, encoding="unicode"))
 
 

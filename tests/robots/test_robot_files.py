@@ -1,0 +1,173 @@
+"""Robot files: bad ones get the scenario-style errors (file, field path and line, what is allowed; exit 2),
+and the bases a file gives move the palms by exactly that placement."""
+
+from __future__ import annotations
+
+import copy
+import re
+import shutil
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import yaml
+
+from capturecli.errors import BadInput
+from capturecli.robots.loader import Robot, load_robot, robot_path
+from tests.helpers import run_cli
+
+
+def _shipped(name: str) -> dict[str, Any]:
+    """A shipped robot file's data, its model file named by absolute path (so a copy works anywhere)."""
+    file = robot_path(name)
+    data = yaml.safe_load(file.read_text())
+    data["source"]["file"] = str(file.parent / data["source"]["file"])
+    return data
+
+
+def _write(tmp_path: Path, data: dict[str, Any], name: str = "robot.yaml") -> Path:
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(data, sort_keys=False))
+    return p
+
+
+def _error(path: Path) -> str:
+    with pytest.raises(BadInput) as e:
+        load_robot(path)
+    return str(e.value)
+
+
+def test_unknown_joint(tmp_path: Path) -> None:
+    data = _shipped("ur5_pair")
+    data["arms"]["left"]["joints"][2] = "left_elbo"
+    text = _error(_write(tmp_path, data))
+    assert "arms.left.joints[2] (line" in text and "unknown joint 'left_elbo'" in text
+    assert "left_elbow" in text  # the model's joints are listed
+
+
+def test_palm_frame_missing(tmp_path: Path) -> None:
+    data = _shipped("valkyrie")
+    data["arms"]["right"]["palm"]["frame"] = "rightHand"
+    text = _error(_write(tmp_path, data))
+    assert "arms.right.palm.frame (line" in text and "palm frame 'rightHand' is not in the model" in text
+
+
+def test_model_file_not_found(tmp_path: Path) -> None:
+    data = _shipped("ur5_pair")
+    data["source"]["file"] = "models/dual_ur5.xml"
+    text = _error(_write(tmp_path, data))
+    assert "source.file (line" in text and f"model file {tmp_path / 'models/dual_ur5.xml'} not found" in text
+
+
+def test_mesh_not_found_and_a_mesh_mujoco_cannot_read(tmp_path: Path) -> None:
+    xml = robot_path("ur5_pair").parent / "ur5_pair" / "dual_ur5.xml"
+    text = xml.read_text().replace("<worldbody>", '<asset><mesh name="shell" file="meshes/shell.stl"/></asset>\n'
+                                   "  <worldbody>", 1)
+    (tmp_path / "dual_ur5.xml").write_text(text)
+    data = _shipped("ur5_pair")
+    data["source"]["file"] = "dual_ur5.xml"
+    robot_file = _write(tmp_path, data)
+    message = _error(robot_file)
+    assert "source.file (line" in message and "mesh 'meshes/shell.stl' not found" in message
+    (tmp_path / "dual_ur5.xml").write_text(text.replace("shell.stl", "shell.dae"))
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "shell.dae").write_text("<COLLADA/>")
+    assert "MuJoCo reads .stl, .obj, .msh meshes, not .dae" in _error(robot_file)
+
+
+def test_urdf_mesh_not_found(tmp_path: Path) -> None:
+    urdf = robot_path("valkyrie").parent / "valkyrie" / "valkyrie.urdf"
+    text = urdf.read_text().replace('<box size=', '<mesh filename="package://val_description/model/meshes/x.stl"/>'
+                                    '<box size=', 1)
+    (tmp_path / "v.urdf").write_text(text)
+    data = _shipped("valkyrie")
+    data["source"]["file"] = "v.urdf"
+    assert "mesh 'package://val_description/model/meshes/x.stl' not found" in _error(_write(tmp_path, data))
+
+
+def test_arm_with_fewer_than_six_joints(tmp_path: Path) -> None:
+    data = _shipped("ur5_pair")
+    arm = data["arms"]["right"]
+    arm["joints"] = arm["joints"][:5]
+    text = _error(_write(tmp_path, data))
+    assert "arms.right.joints (line" in text and "an arm needs at least 6 joints" in text and "got 5" in text
+
+
+def test_field_problems_name_their_fields(tmp_path: Path) -> None:
+    data = _shipped("valkyrie")
+    data["arms"]["left"]["servo"]["kp"] = [1.0] * 6
+    text = _error(_write(tmp_path, data))
+    assert "arms.left.servo.kp (line" in text and "6 values for 7 joints" in text
+    data = _shipped("valkyrie")
+    data["arms"]["right"]["joints"][0] = "leftShoulderPitch"
+    data["locked"] = {"torsoYaw": 2.0, "leftElbowPitch": 0.0}
+    text = _error(_write(tmp_path, data))
+    assert "joint 'leftShoulderPitch' is also in the left arm" in text
+    assert "locked.leftElbowPitch" in text
+    data = _shipped("valkyrie")
+    data["locked"] = {"torsoYaw": 2.0, "noSuchJoint": 0.0}
+    text = _error(_write(tmp_path, data))
+    assert "torsoYaw' locked at 2, outside its range [-1.329, 1.181]" in text and "unknown joint 'noSuchJoint'" in text
+    data = _shipped("ur5_pair")
+    del data["arms"]["left"]["limits"]["speed_rad_s"]  # an MJCF gives no speed limits
+    assert "arms.left.limits.speed_rad_s" in _error(_write(tmp_path, data))
+
+
+def test_a_bad_robot_file_is_one_paragraph_and_exit_2(tmp_path: Path) -> None:
+    data = _shipped("ur5_pair")
+    data["arms"]["left"]["joints"][0] = "left_shoulder"
+    r = run_cli("robot", "show", str(_write(tmp_path, data)))
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert re.search(r"robot\.yaml: this robot file is not valid \(1 problem\)", r.stderr)
+    assert "unknown joint 'left_shoulder'" in r.stderr
+    ok = run_cli("robot", "show", "valkyrie", "--json")
+    assert ok.returncode == 0, ok.stderr
+    assert '"joint_count": 7' in ok.stdout
+
+
+def _palms(robot: Robot, q: np.ndarray) -> dict[str, pin.SE3]:
+    data = robot.model.createData()
+    pin.framesForwardKinematics(robot.model, data, q)
+    return {arm: data.oMf[robot.arms[arm].palm_frame].copy() for arm in ("left", "right")}
+
+
+@pytest.mark.parametrize("name", ["ur5_pair", "valkyrie"])
+def test_the_root_base_moves_the_whole_robot(tmp_path: Path, name: str) -> None:
+    data = _shipped(name)
+    old = load_robot(robot_path(name))
+    moved = copy.deepcopy(data)
+    base = pin.SE3(pin.rpy.rpyToMatrix(0.1, -0.2, 0.7), np.array([1.0, -2.0, 0.25]))
+    base_before = pin.SE3(pin.rpy.rpyToMatrix(*data.get("base", {}).get("rpy_rad", [0, 0, 0])),
+                          np.array(data.get("base", {}).get("position_m", [0, 0, 0]), dtype=float))
+    moved["base"] = {"position_m": base.translation.tolist(), "rpy_rad": pin.rpy.matrixToRpy(base.rotation).tolist()}
+    new = load_robot(_write(tmp_path, moved))
+    q = np.random.default_rng(3).uniform(-0.3, 0.3, old.model.nq)
+    before, after = _palms(old, q), _palms(new, q)
+    for arm in ("left", "right"):
+        expected = base * base_before.inverse() * before[arm]
+        np.testing.assert_allclose(after[arm].homogeneous, expected.homogeneous, atol=1e-12)
+
+
+def test_an_arm_base_moves_that_arm_only(tmp_path: Path) -> None:
+    data = _shipped("ur5_pair")
+    old = load_robot(robot_path("ur5_pair"))
+    data["arms"]["right"]["base"]["pose"] = {"position_m": [0.6, 0.1, 0.4], "rpy_rad": [0.0, 0.0, np.pi / 2]}
+    new = load_robot(_write(tmp_path, data))
+    q = np.random.default_rng(4).uniform(-1, 1, 12)
+    before, after = _palms(old, q), _palms(new, q)
+    np.testing.assert_allclose(after["left"].homogeneous, before["left"].homogeneous, atol=1e-15)
+    shift = pin.SE3(pin.rpy.rpyToMatrix(0, 0, np.pi / 2), np.array([0.6, 0.1, 0.4])) * \
+        pin.SE3(np.eye(3), np.array([0.45, 0.0, 0.5])).inverse()
+    np.testing.assert_allclose(after["right"].homogeneous, (shift * before["right"]).homogeneous, atol=1e-12)
+    data["arms"]["right"]["base"]["body"] = "right_forearm_link"
+    assert "body 'right_forearm_link' moves with joint 'right_elbow'" in _error(_write(tmp_path, data, "b.yaml"))
+
+
+def test_a_copied_robot_folder_loads_with_relative_paths(tmp_path: Path) -> None:
+    """A user's robot: the file and its model side by side, the model named relative to the file."""
+    shutil.copytree(robot_path("valkyrie").parent / "valkyrie", tmp_path / "valkyrie")
+    shutil.copy(robot_path("valkyrie"), tmp_path / "my_valkyrie.yaml")
+    robot = load_robot(tmp_path / "my_valkyrie.yaml")
+    assert robot.source == tmp_path / "valkyrie" / "valkyrie.urdf" and robot.model.nq == 14
