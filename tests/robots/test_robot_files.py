@@ -171,3 +171,44 @@ def test_a_copied_robot_folder_loads_with_relative_paths(tmp_path: Path) -> None
     shutil.copy(robot_path("valkyrie"), tmp_path / "my_valkyrie.yaml")
     robot = load_robot(tmp_path / "my_valkyrie.yaml")
     assert robot.source == tmp_path / "valkyrie" / "valkyrie.urdf" and robot.model.nq == 14
+
+
+def _box_stl(path: Path, half: tuple[float, float, float]) -> None:
+    """A closed box mesh as a binary STL (12 triangles)."""
+    import struct
+
+    hx, hy, hz = half
+    v = np.array([[x, y, z] for x in (-hx, hx) for y in (-hy, hy) for z in (-hz, hz)])
+    faces = [(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1), (2, 3, 7), (2, 7, 6), (0, 2, 6),
+             (0, 6, 4), (1, 5, 7), (1, 7, 3)]
+    out = bytearray(b"\0" * 80 + struct.pack("<I", len(faces)))
+    for f in faces:
+        a, b, c = v[list(f)]
+        n = np.cross(b - a, c - a)
+        out += struct.pack("<12fH", *(n / np.linalg.norm(n)), *a, *b, *c, 0)
+    path.write_bytes(bytes(out))
+
+
+@pytest.mark.parametrize("collision", ["model", "primitives"])
+def test_collision_geometry_is_the_models_or_fitted_primitives(tmp_path: Path, collision: str) -> None:
+    import mujoco
+
+    (tmp_path / "meshes").mkdir()
+    _box_stl(tmp_path / "meshes" / "forearm.stl", (0.04, 0.04, 0.15))
+    xml = (robot_path("ur5_pair").parent / "ur5_pair" / "dual_ur5.xml").read_text()
+    xml = xml.replace("<worldbody>", '<asset><mesh name="forearm_shell" file="forearm.stl"/></asset>\n  <worldbody>', 1)
+    xml = xml.replace('<compiler angle="radian"', '<compiler meshdir="meshes" angle="radian"', 1)
+    xml = re.sub(r'<geom name="left_forearm_link_c0" [^>]*/>', '<geom name="left_forearm_link_c0" class='
+                 '"robot_collision" type="mesh" mesh="forearm_shell" pos="0 0 0.2"/>', xml, count=1)
+    (tmp_path / "dual_ur5.xml").write_text(xml)
+    data = _shipped("ur5_pair")
+    data["source"]["file"] = "dual_ur5.xml"
+    data["collision"] = collision
+    robot = load_robot(_write(tmp_path, data))
+    g = robot.mj_model.geom("left_forearm_link_c0")
+    if collision == "model":
+        assert g.type[0] == mujoco.mjtGeom.mjGEOM_MESH
+    else:  # MuJoCo's fit: a capsule along the box's long axis, about as wide and long as the box
+        assert g.type[0] == mujoco.mjtGeom.mjGEOM_CAPSULE
+        radius, half_length = g.size[0], g.size[1]
+        assert 0.03 < radius < 0.06 and 0.08 < half_length + radius < 0.2
