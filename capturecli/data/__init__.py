@@ -1,6 +1,7 @@
 """The files shipped with the tool (package data): example scenarios and sweeps, the input files' JSON
-Schemas and the Foxglove layout. This package folder is their one copy; the repository's top-level
-`scenarios/`, `sweeps/`, `schemas/` and `foxglove/` are links to it.
+Schemas, the Foxglove layout and the robots (robot files and their model files, docs/robots.md). This
+package folder is their one copy; the repository's top-level `scenarios/`, `sweeps/`, `schemas/` and
+`foxglove/` are links to it.
 
 `resolve_input` lets every command that takes a scenario or sweep file accept a shipped name instead
 (`paper_va_5kg`, `paper_fig8.yaml`): an existing file always wins.
@@ -19,7 +20,7 @@ _FOLDER: dict[Kind, str] = {"scenario": "scenarios", "sweep": "sweeps"}
 
 
 def data_dir(name: str) -> Path:
-    """A shipped folder: `scenarios`, `sweeps`, `schemas` or `foxglove` (a real directory on disk: the
+    """A shipped folder: `scenarios`, `sweeps`, `schemas`, `foxglove` or `robots` (a real directory on disk: the
     package is installed unzipped, as pip does)."""
     return Path(str(files(__name__).joinpath(name)))
 
