@@ -68,8 +68,8 @@ def add_palm_frame(model: pin.Model, frame: str, name: str, face: pin.SE3) -> in
     """Add frame `name` at `face` in frame `frame` (a body, link or site); returns its id."""
     if not model.existFrame(frame):
         raise SourceProblem((), f"palm frame {frame!r} is not in the model")
-    f = model.frames[model.getFrameId(frame)]
     parent = model.getFrameId(frame)
+    f = model.frames[parent]
     return model.addFrame(pin.Frame(name, f.parentJoint, parent, f.placement * face, pin.FrameType.OP_FRAME))
 
 

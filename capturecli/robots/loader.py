@@ -8,17 +8,17 @@ arm. Every problem is a BadInput (exit 2) naming the robot file, the field and i
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 from pathlib import Path
 
 import mujoco
 import numpy as np
 import pinocchio as pin
+import yaml
 
 from capturecli.errors import BadInput
 from capturecli.robots import kinematics, physics
-from capturecli.robots.description import ARMS, MIN_ARM_JOINTS, ArmName, RobotDescription
-from capturecli.robots.source import ModelText, SourceProblem, prepare
+from capturecli.robots.description import ARMS, ArmName, RobotDescription
+from capturecli.robots.source import Loc, ModelText, SourceProblem, SourceProblemList, prepare
 from capturecli.spatial import Array
 from capturecli.yamlio import located_problems, parse_yaml, validate_data
 
@@ -65,7 +65,7 @@ class Robot:
     mjcf: str  # MuJoCo's model as MJCF text
     arms: dict[ArmName, RobotArm]
     locked: dict[str, float]  # every locked joint and its value
-    joints_in_file: int  # joints of the model file (1-dof count excluded of the universe)
+    joints_in_file: int  # joints in the model file (arms' and locked)
 
     @property
     def name(self) -> str:
@@ -95,7 +95,7 @@ def _check_joints(d: RobotDescription, full: kinematics.FullModel) -> dict[str, 
     """Every arm joint and locked joint exists and can be what it is asked to be; returns the locked
     joints with their values."""
     known = list(full.joints)
-    problems: list[tuple[tuple[str | int, ...], str]] = []
+    problems: list[tuple[Loc, str]] = []
     for arm in ARMS:
         for i, name in enumerate(d.arm(arm).joints):
             if name not in full.joints:
@@ -130,12 +130,6 @@ def _check_joints(d: RobotDescription, full: kinematics.FullModel) -> dict[str, 
     if problems:
         raise SourceProblemList(problems)
     return locked
-
-
-class SourceProblemList(Exception):
-    def __init__(self, problems: list[tuple[tuple[str | int, ...], str]]) -> None:
-        super().__init__("; ".join(m for _, m in problems))
-        self.problems = problems
 
 
 def _limits(d: RobotDescription, arm: ArmName, full: kinematics.FullModel) -> ArmLimits:
@@ -218,7 +212,7 @@ def build(d: RobotDescription, file: Path) -> Robot:
     return Robot(d, file, source, src.kind, model, mj, spec.to_xml(), arms, locked, len(full.joints))
 
 
-def read_description(file: Path) -> tuple[RobotDescription, object]:
+def read_description(file: Path) -> tuple[RobotDescription, yaml.Node | None]:
     """The robot file's validated description and its YAML node tree (for line numbers)."""
     from capturecli.fileio import note_input
 
@@ -233,26 +227,14 @@ def read_description(file: Path) -> tuple[RobotDescription, object]:
     return validate_data(data, RobotDescription, str(file), node, what="robot file"), node
 
 
-@lru_cache(maxsize=8)
-def _load(file: Path, stamp: float) -> Robot:
+def load_robot(name_or_file: str | Path) -> Robot:
+    """The robot of a robot file, or of a shipped robot's name: both models built afresh (~0.1 s).
+    Raises BadInput (exit 2) naming the robot file, the field and its line."""
+    file = robot_path(name_or_file).resolve()
     d, node = read_description(file)
     try:
-        robot = build(d, file)
+        return build(d, file)
     except SourceProblem as e:
-        raise located_problems(str(file), node, [(e.loc, e.message)], what="robot file") from None  # type: ignore[arg-type]
+        raise located_problems(str(file), node, [(e.loc, e.message)], what="robot file") from None
     except SourceProblemList as e:
-        raise located_problems(str(file), node, e.problems, what="robot file") from None  # type: ignore[arg-type]
-    for arm in ARMS:
-        if len(robot.arms[arm].joints) < MIN_ARM_JOINTS:  # pragma: no cover - the description refuses it
-            raise BadInput(f"{file}: arm {arm} has fewer than {MIN_ARM_JOINTS} joints")
-    return robot
-
-
-def load_robot(name_or_file: str | Path) -> Robot:
-    """The robot of a robot file, or of a shipped robot's name. Raises BadInput (exit 2)."""
-    file = robot_path(name_or_file).resolve()
-    try:
-        stamp = file.stat().st_mtime
-    except OSError:
-        stamp = 0.0
-    return _load(file, stamp)
+        raise located_problems(str(file), node, e.problems, what="robot file") from None

@@ -67,6 +67,9 @@ def _fold(spec: mujoco.MjSpec, m: mujoco.MjModel, name: str, value: float) -> No
         raise SourceProblem(("locked", name), f"joint {name!r} is a ball or free joint; only hinge and slide "
                             "joints can be locked")
     body = spec.body(m.body(b).name)
+    if body.frame is not None:
+        raise SourceProblem(("locked", name), f"joint {name!r}: its body {body.name!r} sits in an MJCF <frame>; "
+                            "locking it is not supported")
     body.pos, body.quat = p_new, quat_wxyz_from_rotation(R_new)
     body.alt.type = mujoco.mjtOrientation.mjORIENTATION_QUAT
     spec.delete(spec.joint(name))
@@ -79,7 +82,7 @@ def lock_joints(spec: mujoco.MjSpec, locked: dict[str, float]) -> None:
         _fold(spec, m, name, value)
 
 
-def _site_in_body(spec: mujoco.MjSpec, m: mujoco.MjModel, frame: str) -> tuple[str, Array, Array]:
+def _site_in_body(m: mujoco.MjModel, frame: str) -> tuple[str, Array, Array]:
     """(body name, position, rotation) of a palm frame given as a body or a site, in that body."""
     if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, frame) >= 0:
         return frame, np.zeros(3), np.eye(3)
@@ -93,7 +96,7 @@ def add_palm(spec: mujoco.MjSpec, arm: str, frame: str, face_p: Array, face_R: A
              thickness: float) -> None:
     """Site `{arm}_palm_face` at the face (in `frame`) and the plate behind it."""
     m = spec.compile()
-    body_name, p, R = _site_in_body(spec, m, frame)
+    body_name, p, R = _site_in_body(m, frame)
     body = spec.body(body_name)
     p_face, R_face = p + R @ face_p, R @ face_R
     body.add_site(name=f"{arm}_palm_face", pos=p_face, quat=quat_wxyz_from_rotation(R_face), size=[0.005] * 3)

@@ -32,6 +32,14 @@ class SourceProblem(Exception):
         self.loc, self.message = loc, message
 
 
+class SourceProblemList(Exception):
+    """Several problems, each at its field of the robot file."""
+
+    def __init__(self, problems: list[tuple[Loc, str]]) -> None:
+        super().__init__("; ".join(m for _, m in problems))
+        self.problems = problems
+
+
 @dataclass(frozen=True)
 class ModelText:
     """The prepared model: its kind, the file it came from and the XML text both libraries load."""
