@@ -7,6 +7,7 @@ arm. Every problem is a BadInput (exit 2) naming the robot file, the field and i
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -91,6 +92,13 @@ def _listed(names: list[str]) -> str:
     return head + (f", ... ({len(names) - MAX_LISTED} more)" if len(names) > MAX_LISTED else "")
 
 
+def _unknown(name: str, known: list[str]) -> str:
+    """An unknown joint's message: the closest names, then the model's joints."""
+    close = difflib.get_close_matches(name, known, n=3)
+    hint = f" (did you mean {', '.join(map(repr, close))}?)" if close else ""
+    return f"unknown joint {name!r}{hint}; the model's {len(known)} joints: {_listed(known)}"
+
+
 def _check_joints(d: RobotDescription, full: kinematics.FullModel) -> dict[str, float]:
     """Every arm joint and locked joint exists and can be what it is asked to be; returns the locked
     joints with their values."""
@@ -99,15 +107,14 @@ def _check_joints(d: RobotDescription, full: kinematics.FullModel) -> dict[str, 
     for arm in ARMS:
         for i, name in enumerate(d.arm(arm).joints):
             if name not in full.joints:
-                problems.append((("arms", arm, "joints", i), f"unknown joint {name!r}; the model's joints: "
-                                 f"{_listed(known)}"))
+                problems.append((("arms", arm, "joints", i), _unknown(name, known)))
             elif kinematics.joint_kind(full.model, full.joints[name]) not in ("revolute", "prismatic"):
                 problems.append((("arms", arm, "joints", i), f"joint {name!r} is "
                                  f"{kinematics.joint_kind(full.model, full.joints[name])}; an arm's joints are "
                                  "revolute or prismatic with limits"))
     for name in d.locked:
         if name not in full.joints:
-            problems.append((("locked", name), f"unknown joint {name!r}; the model's joints: {_listed(known)}"))
+            problems.append((("locked", name), _unknown(name, known)))
     in_arms = set(d.arms.left.joints) | set(d.arms.right.joints)
     locked = dict(d.locked)
     unlisted = [n for n in known if n not in in_arms and n not in locked]

@@ -44,7 +44,7 @@ def test_unknown_joint(tmp_path: Path) -> None:
     data["arms"]["left"]["joints"][2] = "left_elbo"
     text = _error(_write(tmp_path, data))
     assert "arms.left.joints[2] (line" in text and "unknown joint 'left_elbo'" in text
-    assert "left_elbow" in text  # the model's joints are listed
+    assert "(did you mean 'left_elbow'" in text and "the model's 12 joints: left_shoulder_pan" in text
 
 
 def test_palm_frame_missing(tmp_path: Path) -> None:
