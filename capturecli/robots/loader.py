@@ -100,8 +100,8 @@ def _unknown(name: str, known: list[str]) -> str:
 
 
 def _check_joints(d: RobotDescription, full: kinematics.FullModel) -> dict[str, float]:
-    """Every arm joint and locked joint exists and can be what it is asked to be; returns the locked
-    joints with their values."""
+    """Every arm joint and locked joint exists and can be what it is asked to be, and the palm frames exist;
+    returns the locked joints with their values."""
     known = list(full.joints)
     problems: list[tuple[Loc, str]] = []
     for arm in ARMS:
@@ -134,6 +134,8 @@ def _check_joints(d: RobotDescription, full: kinematics.FullModel) -> dict[str, 
         elif kind != "unbounded" and not m.lowerPositionLimit[j.idx_q] <= value <= m.upperPositionLimit[j.idx_q]:
             problems.append((loc, f"joint {name!r} locked at {value:g}, outside its range "
                              f"[{m.lowerPositionLimit[j.idx_q]:g}, {m.upperPositionLimit[j.idx_q]:g}]"))
+    problems += [(("arms", arm, "palm", "frame"), f"palm frame {d.arm(arm).palm.frame!r} is not in the model (a "
+                  "body, link or site)") for arm in ARMS if not full.model.existFrame(d.arm(arm).palm.frame)]
     if problems:
         raise SourceProblemList(problems)
     return locked

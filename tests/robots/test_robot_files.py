@@ -52,6 +52,9 @@ def test_palm_frame_missing(tmp_path: Path) -> None:
     data["arms"]["right"]["palm"]["frame"] = "rightHand"
     text = _error(_write(tmp_path, data))
     assert "arms.right.palm.frame (line" in text and "palm frame 'rightHand' is not in the model" in text
+    data["arms"]["left"]["joints"][0] = "leftShoulder"  # every problem at once
+    text = _error(_write(tmp_path, data))
+    assert "(2 problems)" in text and "unknown joint 'leftShoulder'" in text and "'rightHand'" in text
 
 
 def test_model_file_not_found(tmp_path: Path) -> None:
@@ -212,3 +215,13 @@ def test_collision_geometry_is_the_models_or_fitted_primitives(tmp_path: Path, c
         assert g.type[0] == mujoco.mjtGeom.mjGEOM_CAPSULE
         radius, half_length = g.size[0], g.size[1]
         assert 0.03 < radius < 0.06 and 0.08 < half_length + radius < 0.2
+
+
+def test_a_urdf_arm_base_must_be_a_fixed_link(tmp_path: Path) -> None:
+    data = _shipped("valkyrie")
+    data["arms"]["left"]["base"] = {"body": "leftShoulderPitchLink", "pose": {"position_m": [0.0, 0.2, 0.3]}}
+    text = _error(_write(tmp_path, data))
+    assert "arms.left.base.body (line" in text and "moves with joint 'leftShoulderPitch'" in text
+    data["arms"]["left"]["base"]["body"] = "pelvis"
+    assert "link 'pelvis' is the model's root; place it with the top-level `base`" in _error(
+        _write(tmp_path, data, "b.yaml"))
