@@ -165,3 +165,17 @@ def test_locked_joints_hold_their_values(tmp_path: Path) -> None:
             np.testing.assert_allclose(md.site_xpos[robot.arms[arm].palm_site], T_ref.translation, atol=1e-12)
             np.testing.assert_allclose(md.site_xmat[robot.arms[arm].palm_site].reshape(3, 3), T_ref.rotation,
                                        atol=1e-12)
+
+
+def test_the_mjcf_text_is_the_mujoco_model(robot: Robot) -> None:
+    """Robot.mjcf (for the scene builder and MuJoCo's tools) compiles to the same palms and servos."""
+    again = mujoco.MjModel.from_xml_string(robot.mjcf)
+    assert (again.nq, again.nu, again.nbody) == (robot.mj_model.nq, robot.mj_model.nu, robot.mj_model.nbody)
+    q = _random_q(robot, 1)[0]
+    d1, d2 = mujoco.MjData(robot.mj_model), mujoco.MjData(again)
+    _mj_at(robot, d1, q)
+    _mj_at(robot, d2, q)
+    for arm in ARMS:
+        sid = robot.arms[arm].palm_site
+        np.testing.assert_allclose(d2.site_xpos[sid], d1.site_xpos[sid], atol=1e-12)
+    np.testing.assert_allclose(again.actuator_gainprm, robot.mj_model.actuator_gainprm)
