@@ -9,13 +9,21 @@ from rich.table import Table
 
 from capturecli.cli.common import JsonOpt, QuietOpt, fmt_vec, key_value_table, report
 
+
+def _shipped_robots(incomplete: str) -> list[str]:
+    """Shell completion of the shipped robots' names (the shell completes file names too)."""
+    from capturecli.data import data_dir
+
+    return sorted(p.stem for p in data_dir("robots").glob("*.yaml") if p.stem.startswith(incomplete))
+
+
 robot_app = typer.Typer(help="Robot files: a dual-arm robot as data (docs/robots.md).", no_args_is_help=True)
 
 
 @robot_app.command()
 def show(
     robot: Annotated[str, typer.Argument(help="Robot YAML file, or a shipped robot's name (ur5_pair, valkyrie).",
-                                         metavar="ROBOT", show_default=False)],
+                                         metavar="ROBOT", show_default=False, autocompletion=_shipped_robots)],
     json_out: JsonOpt = False,
     quiet: QuietOpt = False,
 ) -> None:
