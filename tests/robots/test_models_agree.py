@@ -132,8 +132,8 @@ def test_ur5_pair_palms_are_todays_dual_arm_palms(default_scenario) -> None:
 
 
 def test_locked_joints_hold_their_values(tmp_path: Path) -> None:
-    """Valkyrie with its torso turned and a knee bent: both models' palms are the full URDF model's (pinocchio,
-    every joint free) at those joint values."""
+    """Valkyrie with its torso turned and a knee bent: both models' palms and arm mass matrix are the full URDF
+    model's (pinocchio, every joint free) at those joint values."""
     file = robot_path("valkyrie")
     data = yaml.safe_load(file.read_text())
     locked = {"torsoYaw": 0.3, "torsoPitch": 0.2, "torsoRoll": -0.1, "leftKneePitch": 0.5}
@@ -156,6 +156,19 @@ def test_locked_joints_hold_their_values(tmp_path: Path) -> None:
         pin.framesForwardKinematics(full, fdata, qf)
         pin.framesForwardKinematics(robot.model, data_r, q)
         _mj_at(robot, md, q)
+        # The arms' mass matrix is the full model's arm block (the locked parts move with their parents).
+        arm_v = np.zeros(robot.model.nv, dtype=int)
+        for arm in ARMS:
+            arm_v[robot.arms[arm].q_index] = [full.joints[full.getJointId(n)].idx_v for n in robot.arms[arm].joints]
+        M_full = pin.crba(full, fdata, qf)
+        M_full = np.triu(M_full) + np.triu(M_full, 1).T
+        M_r = pin.crba(robot.model, data_r, q)
+        M_r = np.triu(M_r) + np.triu(M_r, 1).T
+        np.testing.assert_allclose(M_r, M_full[np.ix_(arm_v, arm_v)], atol=1e-12)
+        M_mj = np.zeros((robot.mj_model.nv, robot.mj_model.nv))
+        mujoco.mj_fullM(robot.mj_model, md, M_mj)
+        perm = _mj_order(robot)
+        np.testing.assert_allclose(M_mj[np.ix_(perm, perm)], M_r, atol=1e-9)
         for arm in ARMS:
             palm_link = fdata.oMf[full.getFrameId(d0.arm(arm).palm.frame)]
             face = d0.arm(arm).palm.plate.face
