@@ -9,7 +9,7 @@ from pydantic import BaseModel
 
 from capturecli.errors import BadInput
 from capturecli.fileio import write_text_atomic
-from capturecli.robots.description import RobotDescription
+from capturecli.robot.description import RobotDescription
 from capturecli.scenario import Scenario
 from capturecli.sweep.model import Sweep
 

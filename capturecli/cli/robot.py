@@ -29,8 +29,8 @@ def show(
 ) -> None:
     """Load a robot file (its model in pinocchio and MuJoCo) and print its arms, joint counts, limits and
     palm frames (exit 2 if the file or its model is bad)."""
-    from capturecli.robots.loader import load_robot
-    from capturecli.robots.summary import robot_summary
+    from capturecli.robot.loader import load_robot
+    from capturecli.robot.summary import robot_summary
 
     s = robot_summary(load_robot(robot))
     t = key_value_table(f"robot {s['name']!r}")

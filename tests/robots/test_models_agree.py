@@ -12,10 +12,10 @@ import pinocchio as pin
 import pytest
 import yaml
 
+from capturecli.robot.description import ARMS
+from capturecli.robot.loader import Robot, load_robot, robot_path
 from capturecli.robot.model import load_dual_arm, palm_placement
-from capturecli.robots.description import ARMS
-from capturecli.robots.loader import Robot, load_robot, robot_path
-from capturecli.robots.source import prepare
+from capturecli.robot.source import prepare
 
 SHIPPED = ("ur5_pair", "valkyrie")
 N_CONFIGS = 50

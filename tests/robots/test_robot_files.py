@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from capturecli.errors import BadInput
-from capturecli.robots.loader import Robot, load_robot, robot_path
+from capturecli.robot.loader import Robot, load_robot, robot_path
 from tests.helpers import run_cli
 
 

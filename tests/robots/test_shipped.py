@@ -12,7 +12,7 @@ from types import ModuleType
 import pytest
 
 from capturecli.data import data_dir
-from capturecli.robots.description import RobotDescription
+from capturecli.robot.description import RobotDescription
 from capturecli.schemas import SCHEMAS, schema_text, stale_schemas
 from tests.helpers import ROOT
 

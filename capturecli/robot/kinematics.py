@@ -10,7 +10,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from capturecli.robots.source import ModelText, SourceProblem, bad_model
+from capturecli.robot.source import ModelText, SourceProblem, bad_model
 from capturecli.spatial import Array
 
 

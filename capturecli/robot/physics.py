@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 
 from capturecli.robot.mjcf import ENV_BIT, OBJECT_BIT, ROBOT_BIT
-from capturecli.robots.source import ModelText, SourceProblem, bad_model, mujoco_urdf_text
+from capturecli.robot.source import ModelText, SourceProblem, bad_model, mujoco_urdf_text
 from capturecli.spatial import Array, quat_wxyz_from_rotation, rotation_exp, rotation_from_quat_wxyz
 
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from capturecli.robots.description import ARMS
-from capturecli.robots.loader import Robot
+from capturecli.robot.description import ARMS
+from capturecli.robot.loader import Robot
 
 
 def robot_summary(robot: Robot) -> dict[str, Any]:

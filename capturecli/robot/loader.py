@@ -1,6 +1,6 @@
 """Load a robot file (or a shipped robot's name) into its pinocchio and MuJoCo models.
 
-Both come from the one prepared model text (capturecli/robots/source.py): pinocchio's reduced model
+Both come from the one prepared model text (capturecli/robot/source.py): pinocchio's reduced model
 (locked joints removed) and MuJoCo's model (locked joints folded away), each with a palm face frame per
 arm. Every problem is a BadInput (exit 2) naming the robot file, the field and its line.
 """
@@ -17,9 +17,9 @@ import pinocchio as pin
 import yaml
 
 from capturecli.errors import BadInput
-from capturecli.robots import kinematics, physics
-from capturecli.robots.description import ARMS, ArmName, RobotDescription
-from capturecli.robots.source import Loc, ModelText, SourceProblem, SourceProblemList, prepare
+from capturecli.robot import kinematics, physics
+from capturecli.robot.description import ARMS, ArmName, RobotDescription
+from capturecli.robot.source import Loc, ModelText, SourceProblem, SourceProblemList, prepare
 from capturecli.spatial import Array
 from capturecli.yamlio import located_problems, parse_yaml, validate_data
 
