@@ -139,6 +139,10 @@ class SceneChecker:
         self._mocap_quat[self._mocap] = quat[2:]
         self._turning = self._track.turning
         self._predicted: tuple[Callable[[Array], Poses], Callable[[Array], Poses]] | None = None
+        # What one state's pass leaves as it is when no body turns and nothing is predicted (state_slack's fast
+        # path writes only the robot's joints and the bodies' positions).
+        self.data.qpos[:] = self._qpos0
+        self.data.mocap_quat[:] = self._mocap_quat
 
     def predict_bodies(self, object_poses: Callable[[Array], Poses], platform_poses: Callable[[Array], Poses]
                        ) -> None:
@@ -265,6 +269,44 @@ class SceneChecker:
                     break
                 dists.append(dist), geoms.append(geom)
         return self._assemble(n, xpos, counts, dists, geoms, pairs)
+
+    def state_slack(self, q: Array, t: float, stop_below: float) -> Array | None:
+        """Slack (n_pairs,) m of one state (q (12,) rad, t s) as `slacks`, or None if its smallest slack is below
+        stop_below. The planner's most frequent query (the new end of each motion): without a turning body or a
+        prediction, it writes only what changes into MuJoCo's data and reads the contacts once (measured: 2-3x
+        fewer numpy calls than `slacks` on one state)."""
+        if self._turning or self._predicted is not None:
+            s = self.slacks(q[None], np.array([t]), stop_below=stop_below)
+            return s[0] if len(s) else None
+        p = self._track.positions_at(t)
+        d = self.data
+        d.qpos[self._robot] = q
+        d.qpos[self._plat:self._plat + 3], d.qpos[self._obj:self._obj + 3] = p[0], p[1]
+        if len(self._mocap):
+            d.mocap_pos[:] = p[2:]
+        mujoco.mj_kinematics(self.model, d)
+        mujoco.mj_collision(self.model, d)
+        self.checks += 1
+        out = self.far_slack_m.copy()
+        sp, a, b, radii = self._spheres
+        if sp.size:
+            x = d.geom_xpos
+            gap = x[a] - x[b]
+            out[sp] = np.maximum(out[sp], np.sqrt(np.add.reduce(gap * gap, axis=1)) - radii)
+        c = d.ncon
+        if c:
+            con = d.contact
+            dist = con.dist[:c]
+            lo, hi = self._valid_range
+            closest = dist.min()
+            if closest < lo:
+                return None
+            k = self._pair_key[con.geom[:c] @ self._key_weights]
+            value = dist - self._offset[k]
+            if closest < hi and value.min() < stop_below:
+                return None
+            np.minimum.at(out, k, value)
+        return out
 
     def _assemble(self, n: int, xpos: Array | None, counts: list[int], dists: list[Array], geoms: list[Array],
                   pairs: Array | None) -> Array:

@@ -112,11 +112,10 @@ class EdgeChecker:
         hit = self._cache.get((q.tobytes(), float(t)))
         if hit is not None:
             return hit
-        s = self.checker.slacks(q, np.array([float(t)]), stop_below=self.keep_m)
-        if not len(s):
-            return None
-        self._remember(q, t, s[0])
-        return s[0]
+        s = self.checker.state_slack(q, float(t), self.keep_m)
+        if s is not None:
+            self._remember(q, t, s)
+        return s
 
     def state_valid(self, q: Array, t: float) -> bool:
         """Whether (q, t) keeps every pair's clearance plus keep_m."""

@@ -8,6 +8,7 @@ interpolation for all of them. Bodies that turn go through their motion's own po
 
 from __future__ import annotations
 
+import bisect
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -52,6 +53,7 @@ class SceneTrack:
         self._slope = np.diff(table, axis=0) / np.diff(self._grid)[:, None, None]  # per grid interval, m/s
         self._intercept = table[:-1] - self._grid[:-1, None, None] * self._slope  # position = this + t slope
         self._inner = self._grid[1:-1]
+        self._inner_list = self._inner.tolist()
         #: orientations (B, 4) wxyz at t = 0; those of the bodies that never turn hold for all time
         self.quat_wxyz = np.array([quat_wxyz_from_rotation(self._pose(b, np.zeros(1))[1][0])
                                    for b in range(len(self._bodies))])
@@ -78,6 +80,11 @@ class SceneTrack:
         for b in self.turning:
             p[:, b] = self._pose(b, t)[0]
         return p
+
+    def positions_at(self, t_s: float) -> Array:
+        """(B, 3) m: the positions of bodies that never turn at one instant t_s (s; every body when none turns)."""
+        k = bisect.bisect_right(self._inner_list, t_s)
+        return self._intercept[k] + t_s * self._slope[k]
 
     def turning_quats(self, t_s: Array) -> Array:
         """(n, len(turning), 4) wxyz: the orientations of the bodies that turn, at instants t_s (n,)."""
