@@ -40,6 +40,10 @@ if TYPE_CHECKING:
 # check vouch for a longer stretch of a motion; they also make each collision pass slower (more narrow-phase
 # pairs). Measured on the bench cases (bench/README.md).
 LOOK_AHEAD_M = 0.2
+# What a pair's margin keeps beyond a valid state's distance when only validity is asked of it: a pair reported
+# closer than that is surely not the one that makes a state invalid, so the margin only needs to reach it.
+VALIDITY_MARGIN_M = 1e-4
+PREDICTION_CACHE = 4096  # instants whose predicted poses are kept (all dropped when full)
 LEVER_REF_M = 4.0  # m/rad: a pair whose lever arms sum to this gets the whole look-ahead
 LEVER_CAP = 2.0
 
@@ -119,6 +123,15 @@ class SceneChecker:
             a, b = m.geom(p.geom_a).id, m.geom(p.geom_b).id
             self._pair_of[a, b] = self._pair_of[b, a] = k
         self._pair_key = self._pair_of.ravel()  # the pair of geoms (a, b) at a * ngeom + b
+        # Margins: each pair's whole look-ahead, or only what tells a valid state (for pairs whose distance is
+        # not asked for: MuJoCo then skips their narrow phase when they are far, most of a motion check's cost).
+        # (MuJoCo's compiler orders the pairs its own way: `_model_pair[k]` is pair k's index in the model.)
+        policy_of = self._pair_of[m.pair_geom1, m.pair_geom2]
+        if m.npair != len(pairs) or sorted(policy_of.tolist()) != list(range(len(pairs))):
+            raise RuntimeError("the checking model's pairs are not the policy's")  # pragma: no cover
+        self._model_pair = np.argsort(policy_of)
+        self._margin_full = m.pair_margin.copy()
+        self._margin_valid = np.minimum(valid_at[policy_of] + VALIDITY_MARGIN_M, self._margin_full)
         self._key_weights = np.array([m.ngeom, 1], dtype=np.int32)  # contact geoms (c, 2) @ this: that index
         self._offset = self.clearance_m + self.tolerance_m
         self._valid_range = (float(self._offset.min() + self.keep_m), float(self._offset.max() + self.keep_m))
@@ -149,6 +162,7 @@ class SceneChecker:
         """Check against another prediction of the object and the platform from now on (a closed-loop run's
         estimate, closedloop/retarget.py) instead of the scenario's env(t)."""
         self._predicted = (object_poses, platform_poses)
+        self._predicted_cache: dict[bytes, tuple[tuple[Array, Array], ...]] = {}
 
     # ------------------------------------------------------------------ scene at many instants
     def _stack(self, q: Array, t: Array) -> tuple[Array, Array, Array | None]:
@@ -173,10 +187,23 @@ class SceneChecker:
                 else:
                     mquat[:, b - 2] = turned[:, j]
         if self._predicted is not None:
-            for poses, i in zip(self._predicted, (self._obj, self._plat), strict=True):
-                p_b, R_b = poses(t)
-                qpos[:, i:i + 3], qpos[:, i + 3:i + 7] = p_b, quat_wxyz_from_rotation(R_b)
+            for (p_b, quat), i in zip(self._predicted_at(t), (self._obj, self._plat), strict=True):
+                qpos[:, i:i + 3], qpos[:, i + 3:i + 7] = p_b, quat
         return qpos, mpos, mquat
+
+    def _predicted_at(self, t: Array) -> tuple[tuple[Array, Array], ...]:
+        """The predicted object's and platform's positions (n, 3) and quaternions (n, 4) wxyz at t (n,), cached
+        by the instants: a posture search checks thousands of postures at the same instant, and converting the
+        rotations was most of its time (measured: 7.5 s of 11.6 s over five searches of one closed-loop run)."""
+        key = t.tobytes()
+        hit = self._predicted_cache.get(key)
+        if hit is None:
+            assert self._predicted is not None
+            hit = tuple((p_b, quat_wxyz_from_rotation(R_b)) for p_b, R_b in (f(t) for f in self._predicted))
+            if len(self._predicted_cache) >= PREDICTION_CACHE:
+                self._predicted_cache.clear()
+            self._predicted_cache[key] = hit
+        return hit
 
     def _passes(self, q: Array, t: Array):  # noqa: ANN202 - a generator of nothing, see below
         """Run the collision pass of each state in turn (q (n, 12) rad, t (n,) s); yields after each one, with
@@ -224,12 +251,6 @@ class SceneChecker:
         rest is done once per call on all states together (measured: 185 us for one state before, bench/README.md)."""
         t = np.atleast_1d(t)
         n = t.shape[0]
-        d = self.data
-        counts: list[int] = []
-        dists: list[Array] = []
-        geoms: list[Array] = []
-        spheres = self._spheres[0].size and (pairs is None or self._is_sphere[pairs].any())
-        xpos = np.empty((n, self.model.ngeom, 3)) if spheres else None
         # A state is surely valid if its closest contact keeps the largest valid distance of any pair, surely
         # not if it keeps less than the smallest; only in between are its contacts' pairs looked up.
         lo, hi = self._valid_range
@@ -237,9 +258,29 @@ class SceneChecker:
             lo, stop = -np.inf, -np.inf
         else:
             stop = stop_below
-        pair_key, offset, key_weights = self._pair_key, self._offset, self._key_weights
         qpos, mpos, mquat = self._stack(np.atleast_2d(q), t)
         m = self.model
+        if pairs is not None:  # the other pairs need only tell whether a state is valid
+            margin = self._margin_valid.copy()
+            j = self._model_pair[pairs]
+            margin[j] = self._margin_full[j]
+            m.pair_margin[:] = margin
+            try:
+                return self._slacks(qpos, mpos, mquat, n, stop, lo, hi, pairs)
+            finally:
+                m.pair_margin[:] = self._margin_full
+        return self._slacks(qpos, mpos, mquat, n, stop, lo, hi, pairs)
+
+    def _slacks(self, qpos: Array, mpos: Array, mquat: Array | None, n: int, stop: float, lo: float, hi: float,
+                pairs: Array | None) -> Array:
+        """`slacks` on the stacked states (qpos, mocap positions and quaternions), with the pass's margins set."""
+        d, m = self.data, self.model
+        counts: list[int] = []
+        dists: list[Array] = []
+        geoms: list[Array] = []
+        spheres = self._spheres[0].size and (pairs is None or self._is_sphere[pairs].any())
+        xpos = np.empty((n, m.ngeom, 3)) if spheres else None
+        pair_key, offset, key_weights = self._pair_key, self._offset, self._key_weights
         kinematics, collision = mujoco.mj_kinematics, mujoco.mj_collision
         d_qpos, d_mpos, d_mquat = d.qpos, d.mocap_pos, d.mocap_quat
         obstacles = mpos.shape[1] > 0

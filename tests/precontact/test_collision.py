@@ -108,9 +108,18 @@ def test_many_states_at_once_are_the_states_one_by_one(obstacle_scenario, checke
     first = int(np.argmax(batch.min(axis=1) < 0.005))
     assert batch.min(axis=1)[first] < 0.005
     np.testing.assert_array_equal(checker.slacks(q, t, stop_below=0.005), batch[:first])
-    # pairs: the same columns, the others left out
+    # pairs: the same columns, the others left out (their margins cut to what tells a valid state for the pass:
+    # the same states stop, and the full margins are back afterwards)
     cols = np.array([3, 40, 7, 200])
     np.testing.assert_array_equal(checker.slacks(q, t, pairs=cols), batch[:, cols])
+    np.testing.assert_array_equal(checker.slacks(q, t, stop_below=0.005, pairs=cols), batch[:first, cols])
+    np.testing.assert_array_equal(checker.slacks(q, t), batch)
+    # one state's fast path: the same slacks, None where the state is below
+    for i in range(len(t)):
+        one = checker.state_slack(q[i], float(t[i]), 0.005)
+        assert (one is None) == (batch[i].min() < 0.005)
+        if one is not None:
+            np.testing.assert_array_equal(one, batch[i])
 
 
 def test_reported_contacts_have_coal_distances(obstacle_scenario, checker) -> None:
