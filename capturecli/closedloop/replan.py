@@ -41,10 +41,10 @@ class Replan(NamedTuple):
 
 
 def replan_tail(s: Scenario, checker: SceneChecker, motion: PrecontactMotion, row0: int, q_goal_rad: Array,
-                *, max_checks: int, seed: int, timeout_s: float = WALL_LIMIT_S) -> Replan:
+                *, max_checks: int, max_motions: int, seed: int, timeout_s: float = WALL_LIMIT_S) -> Replan:
     """Plan the motion from plan row `row0` (its commanded state) to q_goal_rad at the end of pre-contact, within
-    max_checks collision checks of RRT-Connect (a work budget, so that a run is the same on any machine; the
-    wall-time timeout_s is only a safety net)."""
+    max_checks collision checks and max_motions motion checks of RRT-Connect (work budgets, so that a run is the
+    same on any machine; the wall-time timeout_s is only a safety net)."""
     wall0, checks0 = time.perf_counter(), checker.checks
     T = s.phases.precontact_end_s
     t0 = float(motion.plan.t_s[row0])
@@ -63,10 +63,10 @@ def replan_tail(s: Scenario, checker: SceneChecker, motion: PrecontactMotion, ro
     path, stats = plan_space_time(
         edges, q0, q_goal_rad, T, np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2),
         planner_range=cfg.planner_range, time_weight=cfg.time_weight, timeout_s=timeout_s, seed=seed,
-        t_start_s=t0, max_checks=max_checks)
+        t_start_s=t0, max_checks=max_checks, max_motions=max_motions)
     if path is None:
-        return done(None, f"no re-plan from t = {t0:.2f} s within {stats.collision_checks} collision checks "
-                    f"({stats.states} states, {stats.planning_time_s:.2f} s)")
+        return done(None, f"no re-plan from t = {t0:.2f} s within {stats.collision_checks} collision checks and "
+                    f"{stats.motions_checked} motions ({stats.states} states, {stats.planning_time_s:.2f} s)")
     path = rebalance_times(shortcut(path, edges, cfg.shortcut_rounds, np.random.default_rng(seed)), edges)
     trajectory = edges.law.trajectory(path.t_s, path.q_rad)
     if not trajectory.within_limits(edges.v_max, edges.a_max):

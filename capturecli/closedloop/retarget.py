@@ -194,6 +194,7 @@ class Retargeter:
         if row0 >= self.motion.plan.t_s.size - 1 or self.T - t0 < self.cfg.min_gap_s:
             return self._record(t_s, False, shift, f"{bend}; too late to re-plan", checks, wall0)
         r = replan_tail(self.s, self.checker, self.motion, row0, q_new, max_checks=self.cfg.replan_max_checks,
+                        max_motions=self.cfg.replan_max_motions,
                         seed=self.s.seed + 7919 * row)
         checks += r.checks
         if r.tail is None:

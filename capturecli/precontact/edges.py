@@ -94,12 +94,12 @@ class EdgeChecker:
         self.keep_m = checker.keep_m
         self.deadline = np.inf
         self.expired = False
-        self._counts = [0, 0, 0, 0]
+        self.tally = [0, 0, 0, 0]  # the counters (EdgeCounters' order), updated in place
         self._cache: dict[tuple[bytes, float], Array] = {}
 
     @property
     def counters(self) -> EdgeCounters:
-        return EdgeCounters(*self._counts)
+        return EdgeCounters(*self.tally)
 
     def _remember(self, q: Array, t: float, s: Array) -> None:
         if len(self._cache) >= CACHE_STATES:
@@ -134,7 +134,7 @@ class EdgeChecker:
         linear law would be: each raw edge stops at its ends, which shortcutting and retiming remove, and
         every segment of the final trajectory is held to the time law's speed and acceleration limits.
         The collision check is the same either way: under the time law, between exactly these times."""
-        c = self._counts
+        c = self.tally
         c[0] += 1
         if self.out_of_time():
             return False

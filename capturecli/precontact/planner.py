@@ -94,10 +94,12 @@ def plan_space_time(
     seed: int,
     t_start_s: float = 0.0,
     max_checks: int | None = None,
+    max_motions: int | None = None,
 ) -> tuple[SpaceTimePath | None, PlannerStats]:
     """RRT-Connect from (q_start, t_start) to exactly (q_goal, t_goal) within joint bounds [lower, upper],
-    until solved, timeout_s has passed or (if given) max_checks collision checks are spent (a work budget:
-    unlike the timeout, it stops at the same point whatever the machine's load).
+    until solved, timeout_s has passed or (if given) max_checks collision checks or max_motions motion checks
+    are spent (work budgets: unlike the timeout, they stop at the same point whatever the machine's load;
+    motions refused by the joint limits alone cost no collision check, and a start close to T makes most so).
 
     Deterministic for a given seed (OMPL's global seed is set to seed + 1: OMPL refuses 0) as long as the
     planner finishes before the timeout. Returns (None, stats) if no path was found in time."""
@@ -129,10 +131,12 @@ def plan_space_time(
     checks0, motions0 = edges.checker.checks, edges.counters.motions
     t0, c0 = time.perf_counter(), time.process_time()
     stop = ob.timedPlannerTerminationCondition(timeout_s)
-    if max_checks is not None:
-        budget = checks0 + max_checks
+    if max_checks is not None or max_motions is not None:
+        budget = checks0 + (max_checks if max_checks is not None else 1 << 62)
+        motion_budget = motions0 + (max_motions if max_motions is not None else 1 << 62)
+        tally, checker = edges.tally, edges.checker
         stop = ob.plannerOrTerminationCondition(
-            stop, ob.PlannerTerminationCondition(lambda: edges.checker.checks >= budget))
+            stop, ob.PlannerTerminationCondition(lambda: checker.checks >= budget or tally[0] >= motion_budget))
     status = planner.solve(stop)
     del stop
     elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0

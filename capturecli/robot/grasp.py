@@ -44,9 +44,9 @@ def palm_rotation_in_object(normal_in: Array, roll_rad: float) -> Array:
     ref = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
     x0 = ref - z * np.dot(ref, z)
     x0 /= np.linalg.norm(x0)
-    y0 = np.cross(z, x0)
-    x = np.cos(roll_rad) * x0 + np.sin(roll_rad) * y0
-    return np.column_stack([x, np.cross(z, x), z])
+    z_cross = pin.skew(z)  # (pinocchio's, not np.cross: a posture search calls this thousands of times)
+    x = np.cos(roll_rad) * x0 + np.sin(roll_rad) * (z_cross @ x0)
+    return np.column_stack([x, z_cross @ x, z])
 
 
 def palm_in_object(s: Scenario, arm: str, standoff_m: float, roll_rad: float = 0.0) -> pin.SE3:

@@ -96,6 +96,9 @@ class RetargetConfig(Model):
     replan_max_checks: Annotated[int, Field(ge=100, le=1_000_000)] = Field(
         default=20_000, description="work budget of a re-plan's RRT-Connect: collision checks (a count, not a "
         "time, so runs are deterministic)")
+    replan_max_motions: Annotated[int, Field(ge=10, le=1_000_000)] = Field(
+        default=2_000, description="work budget of a re-plan's RRT-Connect: motions checked (those the joint "
+        "limits refuse cost no collision check; near the end of pre-contact most are refused so)")
 
 
 class RecedingHorizonConfig(Model):

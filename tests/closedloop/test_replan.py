@@ -40,7 +40,7 @@ def test_a_replanned_tail_is_smooth_collision_free_and_within_the_limits(setting
     row0 = 300  # t = 3 s: the plan is moving there, so the fade has a velocity to carry
     before = motion.at(np.array([row0]))
     assert np.abs(before.qd_rad_s).max() > 0.05
-    r = replan_tail(s, checker, motion, row0, q_goal, max_checks=50_000, seed=0)
+    r = replan_tail(s, checker, motion, row0, q_goal, max_checks=50_000, max_motions=50_000, seed=0)
     assert r.tail is not None, r.reason
     assert r.checks > 0
     motion.tails.append(r.tail)
@@ -66,7 +66,7 @@ def test_a_replan_from_a_colliding_start_is_refused(setting) -> None:
     # the arms' start moved into the box: the left palm at the box's centre
     q_in = solve_palm_ik(load_dual_arm(s.robot), "left", box, plan.q_rad[0], s.robot.limits).q_rad
     plan.q_rad[0] = q_in
-    r = replan_tail(s, checker, motion, 0, q_goal, max_checks=1000, seed=0)
+    r = replan_tail(s, checker, motion, 0, q_goal, max_checks=1000, max_motions=1000, seed=0)
     plan.q_rad[0] = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
     assert r.tail is None and "collision" in r.reason
 
@@ -75,7 +75,7 @@ def test_a_replan_to_a_colliding_posture_is_refused_at_once(setting) -> None:
     s, _, plan, q_goal = setting
     checker = SceneChecker(s)
     r = replan_tail(s, checker, PrecontactMotion(plan), 300, _inside(s),
-                    max_checks=50_000, seed=0)
+                    max_checks=50_000, max_motions=50_000, seed=0)
     assert r.tail is None and "new posture is in collision" in r.reason and r.wall_s < 5.0
 
 
