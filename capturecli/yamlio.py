@@ -8,6 +8,7 @@ from __future__ import annotations
 import hashlib
 import json
 import re
+import stat
 import typing
 from pathlib import Path
 from typing import Any, TypeVar
@@ -65,7 +66,7 @@ def _mark(node: yaml.Node | yaml.Event) -> str:
     return f"line {m.line + 1}, column {m.column + 1}"
 
 
-def _check_tree(root: yaml.Node, source: str) -> None:
+def _check_tree(root: yaml.Node, source: str, kind: str) -> None:
     """One pass over the node graph (iterative, aliases shared): refuse cycles (a self-referencing alias),
     nesting deeper than MAX_DEPTH, more than MAX_NODES nodes once aliases are expanded, duplicate keys, and
     plain scalars that YAML 1.1 and YAML 1.2 read differently."""
@@ -91,10 +92,10 @@ def _check_tree(root: yaml.Node, source: str) -> None:
             depth[nid] = 1 + max((depth[id(c)] for c in children), default=0)
             if size[nid] > MAX_NODES:
                 raise BadInput(f"{source}: {_mark(node)}: this expands to more than {MAX_NODES:,} values once its "
-                               "aliases are expanded (an alias bomb?); no scenario or sweep needs that many.")
+                               f"aliases are expanded (an alias bomb?); no {kind} needs that many.")
             if depth[nid] > MAX_DEPTH:
-                raise BadInput(f"{source}: {_mark(node)}: nested more than {MAX_DEPTH} levels deep; no scenario or "
-                               "sweep needs that.")
+                raise BadInput(f"{source}: {_mark(node)}: nested more than {MAX_DEPTH} levels deep; no {kind} "
+                               "needs that.")
             continue
         if nid in size:
             continue
@@ -102,8 +103,8 @@ def _check_tree(root: yaml.Node, source: str) -> None:
             raise BadInput(f"{source}: {_mark(node)}: an alias refers to a collection that contains it (a "
                            "self-referencing alias); such a value has no end.")
         if len(on_path) >= MAX_DEPTH:
-            raise BadInput(f"{source}: {_mark(node)}: nested more than {MAX_DEPTH} levels deep; no scenario or "
-                           "sweep needs that.")
+            raise BadInput(f"{source}: {_mark(node)}: nested more than {MAX_DEPTH} levels deep; no {kind} "
+                           "needs that.")
         if isinstance(node, yaml.MappingNode):
             seen: dict[str, yaml.Node] = {}
             for key, _ in node.value:
@@ -159,38 +160,38 @@ def _construct_int(loader: yaml.SafeLoader, node: yaml.Node) -> int:
 _Loader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 
 
-def _check_nesting(text: str, source: str) -> None:
+def _check_nesting(text: str, source: str, kind: str) -> None:
     """Refuse nesting deeper than MAX_DEPTH from the event stream (PyYAML's parser keeps a stack, its
     composer recurses: a file 5,000 levels deep would take seconds to fail there)."""
     opened = _FLOW_RUN.search(text)  # the parser looks ahead over a run of flow openers quadratically
     if opened is not None:
         line = text.count("\n", 0, opened.start()) + 1
-        raise BadInput(f"{source}: line {line}: nested more than {MAX_DEPTH} levels deep; no scenario or sweep "
+        raise BadInput(f"{source}: line {line}: nested more than {MAX_DEPTH} levels deep; no {kind} "
                        "needs that.")
     depth = 0
     for event in yaml.parse(text, Loader=_Loader):
         if isinstance(event, yaml.CollectionStartEvent):
             depth += 1
             if depth > MAX_DEPTH:
-                raise BadInput(f"{source}: {_mark(event)}: nested more than {MAX_DEPTH} levels deep; no scenario "
-                               "or sweep needs that.")
+                raise BadInput(f"{source}: {_mark(event)}: nested more than {MAX_DEPTH} levels deep; no {kind} "
+                               "needs that.")
         elif isinstance(event, yaml.CollectionEndEvent):
             depth -= 1
 
 
-def parse_yaml(text: str, source: str) -> tuple[Any, yaml.Node | None]:
+def parse_yaml(text: str, source: str, kind: str = "scenario or sweep file") -> tuple[Any, yaml.Node | None]:
     """Parse YAML text into plain data and its node tree (for line numbers). Raises BadInput, also for files
     beyond the loader's bounds (size, depth, expanded aliases) and YAML 1.1-only number forms."""
     if len(text) > MAX_YAML_BYTES:
-        raise BadInput(f"{source}: {len(text):,} characters; a scenario or sweep file is at most "
+        raise BadInput(f"{source}: {len(text):,} characters; a {kind} is at most "
                        f"{MAX_YAML_BYTES:,} (they are a few kB).")
     try:
-        _check_nesting(text, source)
+        _check_nesting(text, source, kind)
         loader = _Loader(text)
         try:
             node = loader.get_single_node()
             if node is not None:
-                _check_tree(node, source)
+                _check_tree(node, source, kind)
             data = loader.construct_document(node) if node is not None else None
         finally:
             loader.dispose()
@@ -315,18 +316,37 @@ def validate_data(data: Any, cls: type[M], source: str, node: yaml.Node | None =
         ) from None
 
 
+def read_text_file(path: Path, what: str = "file") -> str:
+    """A small text file's content (UTF-8): refused before reading if it is not a regular file (a FIFO or a
+    device would block or never end) or larger than MAX_YAML_BYTES. Raises BadInput (exit 2)."""
+    note_input(path)
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise BadInput(f"{path}: no such file.") from None
+    except (OSError, RuntimeError) as e:  # RuntimeError: a loop of symbolic links (Python < 3.13)
+        raise BadInput(f"{path}: cannot read this {what} ({e}).") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise BadInput(f"{path}: not a regular file (a folder, FIFO or device); a {what} is a YAML file.")
+    if st.st_size > MAX_YAML_BYTES:
+        raise BadInput(f"{path}: {st.st_size:,} bytes; a {what} is at most {MAX_YAML_BYTES:,} (they are a few kB).")
+    try:
+        return path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise BadInput(f"{path}: cannot read this {what} ({e}).") from None
+
+
+def load_model_and_node(path: str | Path, cls: type[M], what: str = "file") -> tuple[M, yaml.Node | None]:
+    """Read a YAML file into a strict model, with its node tree (for line numbers of later problems).
+    Raises BadInput (exit 2) for any problem."""
+    p = Path(path)
+    data, node = parse_yaml(read_text_file(p, what), str(p), what)
+    return validate_data(data, cls, str(p), node, what), node
+
+
 def load_model(path: str | Path, cls: type[M], what: str = "file") -> M:
     """Read a YAML file into a strict model. Raises BadInput (exit 2) for any problem."""
-    p = Path(path)
-    note_input(p)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise BadInput(f"{p}: no such file.") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise BadInput(f"{p}: cannot read this {what} ({e}).") from None
-    data, node = parse_yaml(text, str(p))
-    return validate_data(data, cls, str(p), node, what)
+    return load_model_and_node(path, cls, what)[0]
 
 
 def canonical_json(model: BaseModel) -> str:

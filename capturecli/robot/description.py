@@ -15,6 +15,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from capturecli.robot.mjcf import ArmName
 from capturecli.scenario.base import Model, Pose, PositiveFloat, Real
 from capturecli.yamlio import FieldProblems
 
@@ -28,8 +29,6 @@ MAX_PLATE_THICKNESS_M = 0.1
 MAX_DAMPING_RATIO = 10.0
 
 Name = Annotated[str, Field(min_length=1, max_length=MAX_NAME_CHARS, pattern=r"^[^\s]+$")]
-ArmName = Literal["left", "right"]
-ARMS: tuple[ArmName, ...] = ("left", "right")
 JointList = Annotated[list[Name], Field(max_length=MAX_ARM_JOINTS)]
 OptReals = Annotated[list[Real | None], Field(max_length=MAX_ARM_JOINTS)]
 OptPositives = Annotated[list[PositiveFloat | None], Field(max_length=MAX_ARM_JOINTS)]
@@ -111,10 +110,6 @@ class Arm(Model):
         lists = {("limits", f): getattr(self.limits, f) for f in Limits.model_fields} | {("servo", "kp"): self.servo.kp}
         problems += [(loc, f"{len(v)} values for {n} joints; give one per joint, in the order of `joints`")
                      for loc, v in lists.items() if v is not None and len(v) != n]
-        for i, (lo, hi) in enumerate(zip(self.limits.position_min_rad or [None] * n,
-                                         self.limits.position_max_rad or [None] * n, strict=False)):
-            if lo is not None and hi is not None and not lo < hi:
-                problems.append((("limits", "position_min_rad", i), f"{lo} must be below position_max_rad {hi}"))
         if problems:
             raise FieldProblems(problems)
         return self

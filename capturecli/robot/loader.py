@@ -18,10 +18,11 @@ import yaml
 
 from capturecli.errors import BadInput
 from capturecli.robot import kinematics, physics
-from capturecli.robot.description import ARMS, ArmName, RobotDescription
+from capturecli.robot.description import ArmName, RobotDescription
+from capturecli.robot.mjcf import ARMS
 from capturecli.robot.source import Loc, ModelText, SourceProblem, SourceProblemList, prepare
 from capturecli.spatial import Array
-from capturecli.yamlio import located_problems, parse_yaml, validate_data
+from capturecli.yamlio import load_model_and_node, located_problems
 
 # A model's limit at or beyond this is no limit (pinocchio's default for a joint without one is +-1.8e308).
 NO_LIMIT = 1e30
@@ -74,15 +75,18 @@ class Robot:
 
 
 def robot_path(name_or_file: str | Path) -> Path:
-    """A robot file: the path if it exists, else the shipped robot of that name (`ur5_pair`, `valkyrie`)."""
+    """A robot file: a bare name (no suffix, no folder) is the shipped robot of that name (`ur5_pair`,
+    `valkyrie`), else a file of that name in the working folder; anything else is a path."""
     from capturecli.data import data_dir
 
     p = Path(name_or_file)
-    if p.exists() or p.parent != Path("."):
+    if p.suffix or p.parent != Path("."):
         return p
-    shipped = data_dir("robots") / f"{p.stem}.yaml"
+    shipped = data_dir("robots") / f"{p.name}.yaml"
     if shipped.is_file():
         return shipped
+    if p.is_file():
+        return p
     names = ", ".join(sorted(f.stem for f in data_dir("robots").glob("*.yaml")))
     raise BadInput(f"{p}: no such file, and no shipped robot of that name (shipped: {names}).")
 
@@ -111,7 +115,7 @@ def _check_joints(d: RobotDescription, full: kinematics.FullModel) -> dict[str, 
             elif kinematics.joint_kind(full.model, full.joints[name]) not in ("revolute", "prismatic"):
                 problems.append((("arms", arm, "joints", i), f"joint {name!r} is "
                                  f"{kinematics.joint_kind(full.model, full.joints[name])}; an arm's joints are "
-                                 "revolute or prismatic with limits"))
+                                 "revolute or prismatic (one degree of freedom) with limits; lock it"))
     for name in d.locked:
         if name not in full.joints:
             problems.append((("locked", name), _unknown(name, known)))
@@ -138,7 +142,52 @@ def _check_joints(d: RobotDescription, full: kinematics.FullModel) -> dict[str, 
                   "body, link or site)") for arm in ARMS if not full.model.existFrame(d.arm(arm).palm.frame)]
     if problems:
         raise SourceProblemList(problems)
+    _check_chains(d, full)
     return locked
+
+
+def _palm_chain(d: RobotDescription, arm: ArmName, full: kinematics.FullModel) -> list[int]:
+    """The joint ids from the model's root to the arm's palm frame, root first."""
+    m = full.model
+    return list(m.supports[m.frames[m.getFrameId(d.arm(arm).palm.frame)].parentJoint])[1:]
+
+
+def _check_chains(d: RobotDescription, full: kinematics.FullModel) -> None:
+    """Each arm's joints lie on the path from the model's root to its palm, listed base to palm, and none of
+    them moves the other arm's palm."""
+    chains = {arm: _palm_chain(d, arm, full) for arm in ARMS}
+    problems: list[tuple[Loc, str]] = []
+    for arm, other in (("left", "right"), ("right", "left")):
+        a = d.arm(arm)
+        on_path = [(i, name) for i, name in enumerate(a.joints) if full.joints[name] in chains[arm]]
+        problems += [(("arms", arm, "joints", i), f"joint {name!r} does not move palm frame {a.palm.frame!r} (it "
+                      "is not on the path from the model's root to the palm); an arm's joints are its palm's "
+                      "ancestors") for i, name in enumerate(a.joints) if full.joints[name] not in chains[arm]]
+        order = [chains[arm].index(full.joints[name]) for _, name in on_path]
+        for (i, name), (_, before), k, k_before in zip(on_path[1:], on_path, order[1:], order, strict=False):
+            if k < k_before:
+                problems.append((("arms", arm, "joints", i), f"joint {name!r} is nearer the root than {before!r}, "
+                                 "listed before it; list an arm's joints from base to palm"))
+        problems += [(("arms", arm, "joints", i), f"joint {name!r} of the {arm} arm also moves the {other} palm "
+                      f"({d.arm(other).palm.frame!r}); a joint both palms hang from (a torso's) must be locked")
+                     for i, name in on_path if full.joints[name] in chains[other]]
+    if problems:
+        raise SourceProblemList(problems)
+
+
+def _is_limit(field: str, value: float) -> bool:
+    """Whether a model's value is a limit (pinocchio's stand-in for none is +-1.8e308; a speed or effort of
+    0 is none too)."""
+    return bool(np.isfinite(value) and abs(value) < NO_LIMIT and (field.startswith("position") or value > 0.0))
+
+
+def _set_limits(model: pin.Model, arm: RobotArm) -> None:
+    """Write an arm's resolved limits into pinocchio's (reduced) model, as MuJoCo's model has them."""
+    lim = arm.limits
+    for i, name in enumerate(arm.joints):
+        j = model.joints[model.getJointId(name)]
+        model.lowerPositionLimit[j.idx_q], model.upperPositionLimit[j.idx_q] = lim.position_min[i], lim.position_max[i]
+        model.velocityLimit[j.idx_v], model.effortLimit[j.idx_v] = lim.speed_max[i], lim.effort_max[i]
 
 
 def _limits(d: RobotDescription, arm: ArmName, full: kinematics.FullModel) -> ArmLimits:
@@ -154,8 +203,12 @@ def _limits(d: RobotDescription, arm: ArmName, full: kinematics.FullModel) -> Ar
         given = getattr(a.limits, f)
         vals = np.array([(given[i] if given is not None and given[i] is not None else own[f][i])
                          for i in range(len(a.joints))], dtype=float)
-        missing = [a.joints[i] for i in range(len(vals)) if not np.isfinite(vals[i]) or abs(vals[i]) >= NO_LIMIT
-                   or (f in ("speed_rad_s", "effort_nm") and vals[i] <= 0.0)]
+        sign = -1.0 if f == "position_min_rad" else 1.0
+        problems += [(("arms", arm, "limits", f, i), f"{vals[i]:g} is beyond the model's own {own[f][i]:g} "
+                      f"({a.joints[i]}); a robot file narrows a model's limits, it cannot widen them (edit the "
+                      "model file)") for i in range(len(vals)) if given is not None and given[i] is not None
+                     and _is_limit(f, own[f][i]) and sign * vals[i] > sign * own[f][i]]
+        missing = [a.joints[i] for i in range(len(vals)) if not _is_limit(f, vals[i])]
         if missing:
             problems.append((("arms", arm, "limits", f), f"the model gives no {f} for {_listed(missing)}; give "
                              "them here (one per joint)"))
@@ -184,27 +237,21 @@ def build(d: RobotDescription, file: Path) -> Robot:
     locked = _check_joints(d, full)
     limits = {arm: _limits(d, arm, full) for arm in ARMS}
     for arm in ARMS:
-        try:
-            kinematics.add_palm_frame(full.model, d.arm(arm).palm.frame, f"{arm}_palm_face", _face(d, arm))
-        except SourceProblem as e:
-            raise SourceProblem(("arms", arm, "palm", "frame"), e.message) from None
+        kinematics.add_palm_frame(full.model, d.arm(arm).palm.frame, f"{arm}_palm_face", _face(d, arm))
     model = kinematics.reduce(full, locked)
     spec = physics.load_spec(src)
-    physics.lock_joints(spec, locked)
+    physics.lock_joints(src, spec, locked)
     for arm in ARMS:
         plate, face = d.arm(arm).palm.plate, _face(d, arm)
-        try:
-            physics.add_palm(spec, arm, d.arm(arm).palm.frame, face.translation, face.rotation, plate.radius_m,
-                             plate.thickness_m)
-        except SourceProblem as e:
-            raise SourceProblem(("arms", arm, "palm", "frame"), e.message) from None
+        physics.add_palm(src, spec, arm, d.arm(arm).palm.frame, face.translation, face.rotation, plate.radius_m,
+                         plate.thickness_m)
     physics.drive_arms(spec, {arm: physics.ArmDrive(
         d.arm(arm).joints, limits[arm].position_min, limits[arm].position_max, limits[arm].speed_max,
         limits[arm].effort_max, np.asarray(d.arm(arm).servo.kp, dtype=float), d.arm(arm).servo.damping_ratio)
         for arm in ARMS})
     if d.collision == "primitives":
         physics.mesh_geoms_to_capsules(spec)
-    mj = physics.compile_spec(src, spec)
+    mj = physics.compile_spec(src, spec, " (after locking joints and adding palms)")
     arms = {}
     for arm in ARMS:
         names = d.arm(arm).joints
@@ -218,28 +265,27 @@ def build(d: RobotDescription, file: Path) -> Robot:
             palm_site=mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_SITE, f"{arm}_palm_face"),
             limits=limits[arm],
         )
+        _set_limits(model, arms[arm])
     return Robot(d, file, source, src.kind, model, mj, spec.to_xml(), arms, locked, len(full.joints))
 
 
 def read_description(file: Path) -> tuple[RobotDescription, yaml.Node | None]:
     """The robot file's validated description and its YAML node tree (for line numbers)."""
-    from capturecli.fileio import note_input
-
-    note_input(file)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise BadInput(f"{file}: no such file.") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise BadInput(f"{file}: cannot read this robot file ({e}).") from None
-    data, node = parse_yaml(text, str(file))
-    return validate_data(data, RobotDescription, str(file), node, what="robot file"), node
+    return load_model_and_node(file, RobotDescription, what="robot file")
 
 
 def load_robot(name_or_file: str | Path) -> Robot:
     """The robot of a robot file, or of a shipped robot's name: both models built afresh (~0.1 s).
     Raises BadInput (exit 2) naming the robot file, the field and its line."""
-    file = robot_path(name_or_file).resolve()
+    file = robot_path(name_or_file)
+    try:
+        file = file.resolve(strict=True)
+    except FileNotFoundError:
+        raise BadInput(f"{file}: no such file.") from None
+    except RuntimeError:  # Python < 3.13
+        raise BadInput(f"{file}: a loop of symbolic links; cannot read this robot file.") from None
+    except OSError as e:
+        raise BadInput(f"{file}: cannot read this robot file ({e}).") from None
     d, node = read_description(file)
     try:
         return build(d, file)

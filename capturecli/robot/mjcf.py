@@ -18,7 +18,7 @@ Both arms hang under one root body `robot` (pinocchio reads only the first body 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
@@ -28,7 +28,8 @@ from capturecli.spatial import quat_wxyz_from_rotation, rotation_from_rpy
 if TYPE_CHECKING:
     from capturecli.scenario.models import JointLimits, RobotConfig
 
-ARMS = ("left", "right")
+ArmName = Literal["left", "right"]
+ARMS: tuple[ArmName, ...] = ("left", "right")
 
 # Collision bitmasks shared by the robot description and the scene (contype / conaffinity).
 ROBOT_BIT = 1

@@ -6,8 +6,6 @@ q, v and MuJoCo's robot qpos, qvel share this order (tests check it).
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Literal
@@ -15,6 +13,7 @@ from typing import TYPE_CHECKING, Literal
 import pinocchio as pin
 
 from capturecli.robot import ur5
+from capturecli.robot.kinematics import parse_mjcf_text
 from capturecli.robot.mjcf import ARMS, dual_arm_mjcf
 from capturecli.spatial import Array
 
@@ -52,16 +51,11 @@ def arm_joint_names(arm: str) -> list[str]:
 
 
 def _load_mjcf(xml: str, with_collision: bool) -> tuple[pin.Model, pin.GeometryModel | None]:
-    """pinocchio's MJCF parser reads files only: write the text to a temporary file and parse it."""
-    fd, path = tempfile.mkstemp(suffix=".xml", prefix="dual_ur5_")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(xml)
+    """pinocchio's model (and collision geometry) of MJCF text."""
+    def parse(path: str) -> tuple[pin.Model, pin.GeometryModel | None]:
         model = pin.buildModelFromMJCF(path)
-        geom = pin.buildGeomFromMJCF(model, path, pin.COLLISION) if with_collision else None
-    finally:
-        os.unlink(path)
-    return model, geom
+        return model, pin.buildGeomFromMJCF(model, path, pin.COLLISION) if with_collision else None
+    return parse_mjcf_text(xml, parse)
 
 
 @lru_cache(maxsize=16)

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
-from capturecli.errors import BadInput
 from capturecli.scenario.base import Pose
 from capturecli.spatial import quat_wxyz_from_rotation
 
@@ -226,6 +225,6 @@ def mujoco_urdf_text(text: str) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def bad_model(path: Path, message: str) -> BadInput:
-    """A BadInput for a model file a library refuses."""
-    return BadInput(f"{path}: the model file cannot be loaded: {message}")
+def bad_model(path: Path, message: str) -> SourceProblem:
+    """The problem of a model file a library refuses, at the robot file's `source.file`."""
+    return SourceProblem(("source", "file"), f"{path}: the model file cannot be loaded: {message}")

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from capturecli.robot.description import ARMS
 from capturecli.robot.loader import Robot
+from capturecli.robot.mjcf import ARMS
 
 
 def robot_summary(robot: Robot) -> dict[str, Any]:

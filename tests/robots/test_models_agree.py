@@ -12,8 +12,8 @@ import pinocchio as pin
 import pytest
 import yaml
 
-from capturecli.robot.description import ARMS
 from capturecli.robot.loader import Robot, load_robot, robot_path
+from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import load_dual_arm, palm_placement
 from capturecli.robot.source import prepare
 

@@ -225,3 +225,170 @@ def test_a_urdf_arm_base_must_be_a_fixed_link(tmp_path: Path) -> None:
     data["arms"]["left"]["base"]["body"] = "pelvis"
     assert "link 'pelvis' is the model's root; place it with the top-level `base`" in _error(
         _write(tmp_path, data, "b.yaml"))
+
+
+def _valkyrie_urdf(tmp_path: Path, *edits: tuple[str, str]) -> dict[str, Any]:
+    """The shipped Valkyrie's robot data on a copy of its URDF with each (old, new) of `edits` made (once)."""
+    text = (robot_path("valkyrie").parent / "valkyrie" / "valkyrie.urdf").read_text()
+    for old, new in edits:
+        assert old in text
+        text = text.replace(old, new, 1)
+    (tmp_path / "v.urdf").write_text(text)
+    data = _shipped("valkyrie")
+    data["source"]["file"] = "v.urdf"
+    return data
+
+
+def test_an_mjcf_in_degrees_gives_mujoco_the_limits_in_rad(tmp_path: Path) -> None:
+    """MJCF's default angle unit is the degree: MuJoCo's joint ranges must still be the limits in rad."""
+    xml = (robot_path("ur5_pair").parent / "ur5_pair" / "dual_ur5.xml").read_text()
+    xml = re.sub(r'range="([^" ]+) ([^" ]+)"', lambda m: f'range="{np.degrees(float(m[1])):.17g} '
+                 f'{np.degrees(float(m[2])):.17g}"', xml.replace('angle="radian" ', ""))
+    (tmp_path / "deg.xml").write_text(xml)
+    data = _shipped("ur5_pair")
+    data["source"]["file"] = "deg.xml"
+    data["arms"]["right"]["limits"]["position_max_rad"] = [None, 1.0, None, None, None, None]
+    robot, rad = load_robot(_write(tmp_path, data)), load_robot("ur5_pair")
+    for arm, a in robot.arms.items():
+        jid = [robot.mj_model.joint(n).id for n in a.joints]
+        assert np.allclose(robot.mj_model.jnt_range[jid], np.c_[a.limits.position_min, a.limits.position_max],
+                           rtol=0.0, atol=1e-12)
+        assert np.allclose(a.limits.position_min, rad.arms[arm].limits.position_min, rtol=0.0, atol=1e-12)
+        act = [robot.mj_model.actuator(f"{n}_servo").id for n in a.joints]
+        assert np.allclose(robot.mj_model.actuator_actrange[act], robot.mj_model.jnt_range[jid], rtol=0.0, atol=1e-12)
+    assert robot.mj_model.joint("right_shoulder_lift").range[1] == pytest.approx(1.0, abs=1e-12)
+
+
+@pytest.mark.parametrize(("joint_type", "axis", "kind"), [("continuous", "0 0.6 0.8", "unbounded"),
+                                                          ("continuous", "0 1 0", "unbounded"),
+                                                          ("planar", "0 1 0", "Planar")])
+def test_an_arm_joint_has_one_degree_of_freedom_and_limits(tmp_path: Path, joint_type: str, axis: str,
+                                                            kind: str) -> None:
+    import mujoco
+
+    """An unaligned continuous joint (pinocchio's RevoluteUnboundedUnaligned, nq 2) is not revolute, a planar
+    joint (3 dof) not prismatic, whatever their pinocchio type names begin with."""
+    child = '<child link="leftShoulderPitchLink" />\n    <axis xyz='
+    data = _valkyrie_urdf(tmp_path, ('<joint name="leftShoulderPitch" type="revolute">',
+                                     f'<joint name="leftShoulderPitch" type="{joint_type}">'),
+                          (child + '"0 1 0" />', child + f'"{axis}" />'))
+    text = _error(_write(tmp_path, data))
+    assert "arms.left.joints[0] (line" in text and f"joint 'leftShoulderPitch' is {kind}; an arm's joints" in text
+    if joint_type == "continuous":  # it can be locked: both models then agree on the palm it turns
+        arm = data["arms"]["left"]
+        arm["joints"], arm["servo"]["kp"] = arm["joints"][1:], arm["servo"]["kp"][1:]
+        arm["limits"]["acceleration_rad_s2"] = arm["limits"]["acceleration_rad_s2"][1:]
+        data["locked"] = {"leftShoulderPitch": 0.3}
+        robot = load_robot(_write(tmp_path, data))
+        a = robot.arms["left"]
+        q, x = pin.neutral(robot.model), 0.5 * (a.limits.position_min + a.limits.position_max)
+        q[a.q_index] = x
+        d = mujoco.MjData(robot.mj_model)
+        d.qpos[a.mj_qpos] = x
+        mujoco.mj_kinematics(robot.mj_model, d)
+        palm = _palms(robot, q)["left"]
+        assert np.abs(palm.translation - d.site_xpos[a.palm_site]).max() < 1e-12
+        assert np.abs(palm.rotation - d.site_xmat[a.palm_site].reshape(3, 3)).max() < 1e-12
+
+
+def test_an_arms_joints_are_its_palms_ancestors_base_to_palm(tmp_path: Path) -> None:
+    data = _shipped("valkyrie")
+    data["arms"]["left"]["joints"] = data["arms"]["left"]["joints"][::-1]
+    text = _error(_write(tmp_path, data))
+    assert "arms.left.joints[1] (line" in text and "list an arm's joints from base to palm" in text
+    data = _shipped("valkyrie")
+    data["arms"]["left"]["palm"]["frame"], data["arms"]["right"]["palm"]["frame"] = "rightPalm", "leftPalm"
+    text = _error(_write(tmp_path, data))
+    assert "joint 'leftShoulderPitch' does not move palm frame 'rightPalm'" in text
+    data = _shipped("valkyrie")
+    arm = data["arms"]["left"]
+    arm["joints"] = ["torsoYaw", *arm["joints"]]
+    arm["limits"]["acceleration_rad_s2"] = [1.0, *arm["limits"]["acceleration_rad_s2"]]
+    arm["servo"]["kp"] = [1000.0, *arm["servo"]["kp"]]
+    text = _error(_write(tmp_path, data))
+    assert "arms.left.joints[0] (line" in text and "joint 'torsoYaw' of the left arm also moves the right palm" in text
+
+
+def test_limit_overrides_reach_both_models_and_cannot_widen_the_models(tmp_path: Path) -> None:
+    own = load_robot("valkyrie").arms["left"].limits
+    data = _shipped("valkyrie")
+    lim = data["arms"]["left"]["limits"]
+    given = {"position_min_rad": 0.75 * own.position_min + 0.25 * own.position_max,
+             "position_max_rad": 0.25 * own.position_min + 0.75 * own.position_max,
+             "speed_rad_s": 0.5 * own.speed_max, "effort_nm": 0.5 * own.effort_max}
+    lim |= {f: v.tolist() for f, v in given.items()}
+    robot = load_robot(_write(tmp_path, data))
+    m, mj, a = robot.model, robot.mj_model, robot.arms["left"]
+    for i, n in enumerate(a.joints):
+        j = m.joints[m.getJointId(n)]
+        pin_limits = (m.lowerPositionLimit[j.idx_q], m.upperPositionLimit[j.idx_q], m.velocityLimit[j.idx_v],
+                      m.effortLimit[j.idx_v])
+        servo = mj.actuator(f"{n}_servo")
+        mj_limits = (*mj.joint(n).range, servo.ctrlrange[1], servo.forcerange[1])
+        assert pin_limits == tuple(v[i] for v in given.values())
+        assert tuple(mj_limits) == pytest.approx(pin_limits, abs=1e-12) and a.q_index[i] == j.idx_q
+    lim["position_max_rad"] = [None, 10.0, None, None, None, None, None]
+    lim["effort_nm"] = [1000.0, *([None] * 6)]
+    text = _error(_write(tmp_path, data))
+    assert "arms.left.limits.position_max_rad[1] (line" in text and "arms.left.limits.effort_nm[0] (line" in text
+    assert "10 is beyond the model's own" in text and "cannot widen them" in text
+
+
+def test_sensors_of_dropped_actuators_and_locked_joints_go_with_them(tmp_path: Path) -> None:
+    import mujoco
+
+    xml = (robot_path("ur5_pair").parent / "ur5_pair" / "dual_ur5.xml").read_text()
+    xml = xml.replace("<worldbody>", '<worldbody><body name="flag" pos="0 0 2"><joint name="flag_hinge" '
+                      'axis="0 0 1"/><geom type="sphere" size="0.01" mass="0.1"/></body>', 1)
+    extra = ('<actuator><position name="elbow_servo" joint="left_elbow" kp="100"/></actuator><sensor>'
+             '<actuatorfrc actuator="elbow_servo"/><jointpos joint="flag_hinge"/><jointpos joint="left_elbow"/>'
+             '</sensor>')
+    (tmp_path / "s.xml").write_text(xml.replace("</mujoco>", extra + "</mujoco>"))
+    data = _shipped("ur5_pair")
+    data["source"]["file"] = "s.xml"
+    robot = load_robot(_write(tmp_path, data))  # flag_hinge is locked (lock_unlisted)
+    mj = robot.mj_model
+    assert not (mj.sensor_type == mujoco.mjtSensor.mjSENS_ACTUATORFRC).any()
+    jointpos = mj.sensor_objid[mj.sensor_type == mujoco.mjtSensor.mjSENS_JOINTPOS]
+    assert jointpos.tolist() == [mj.joint("left_elbow").id] and mj.nsensor == 5  # and the 4 force/torque sensors
+    tendon = '<tendon><fixed name="coupled"><joint joint="flag_hinge" coef="1"/></fixed></tendon>'
+    (tmp_path / "s.xml").write_text(xml.replace("</mujoco>", tendon + "</mujoco>"))
+    assert "joint 'flag_hinge' is locked, but tendon 'coupled' of the model couples it" in _error(
+        _write(tmp_path, data))
+    (tmp_path / "s.xml").write_text(xml.replace("</mujoco>", '<sensor><jointpos joint="left_elbo"/></sensor></mujoco>'))
+    text = _error(_write(tmp_path, data))  # MuJoCo's refusal: at source.file, without lines of rewritten text
+    assert "robot.yaml: this robot file is not valid" in text and "source.file (line" in text
+    assert f"{tmp_path / 's.xml'}: the model file cannot be loaded: MuJoCo" in text and "'left_elbo'" in text
+    assert ", line " not in text.split("source.file (line", 1)[1]
+
+
+def test_a_path_is_never_a_shipped_robot(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    for missing in ("valkyrie.yaml", "robots/valkyrie", str(tmp_path / "ur5_pair.yaml")):
+        assert _error(Path(missing)) == f"{missing}: no such file."
+    assert load_robot("valkyrie").file.name == "valkyrie.yaml"  # a bare name is a shipped robot
+    (tmp_path / "a.yaml").symlink_to("b.yaml")
+    (tmp_path / "b.yaml").symlink_to("a.yaml")
+    assert "a loop of symbolic links" in _error(Path("a.yaml"))
+
+
+def test_a_robot_file_that_is_no_regular_file_or_too_large_is_not_read(tmp_path: Path) -> None:
+    import os
+
+    os.mkfifo(tmp_path / "fifo.yaml")  # reading it would wait for a writer forever
+    assert "not a regular file" in _error(tmp_path / "fifo.yaml")
+    assert "not a regular file" in _error(tmp_path)
+    big = tmp_path / "big.yaml"
+    big.write_text("name: x\n" + "#" * (2 * 1024 * 1024) + "\n")
+    text = _error(big)
+    assert "2,097,161 bytes; a robot file is at most 1,048,576" in text
+
+
+def test_the_urdf_parsers_complaints_are_in_the_one_paragraph(tmp_path: Path,
+                                                               capfd: pytest.CaptureFixture[str]) -> None:
+    data = _valkyrie_urdf(tmp_path, ('<parent link="pelvis" />', '<parent link="pelvisX" />'))
+    capfd.readouterr()
+    text = _error(_write(tmp_path, data))
+    assert capfd.readouterr().err == ""  # urdfdom writes to fd 2 itself
+    assert "source.file (line" in text and f"{tmp_path / 'v.urdf'}: the model file cannot be loaded: pinocchio" in text
+    assert "parent link 'pelvisX' of joint 'torsoYaw' not found" in text and "model.cpp" not in text
