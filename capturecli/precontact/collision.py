@@ -311,23 +311,37 @@ class SceneChecker:
                 dists.append(dist), geoms.append(geom)
         return self._assemble(n, xpos, counts, dists, geoms, pairs)
 
-    def state_slack(self, q: Array, t: float, stop_below: float) -> Array | None:
-        """Slack (n_pairs,) m of one state (q (12,) rad, t s) as `slacks`, or None if its smallest slack is below
-        stop_below. The planner's most frequent query (the new end of each motion): without a turning body or a
-        prediction, it writes only what changes into MuJoCo's data and reads the contacts once (measured: 2-3x
-        fewer numpy calls than `slacks` on one state)."""
-        if self._turning or self._predicted is not None:
-            s = self.slacks(q[None], np.array([t]), stop_below=stop_below)
-            return s[0] if len(s) else None
-        p = self._track.positions_at(t)
+    def _pass_one(self, q: Array, t: float) -> mujoco.MjData:
+        """MuJoCo's collision pass of one state (q (12,) rad, t s), writing only what changes: the robot's joints
+        and the scene's bodies (from the prediction, cached per instant, if one is set); the whole stacked
+        state when a body turns."""
         d = self.data
-        d.qpos[self._robot] = q
-        d.qpos[self._plat:self._plat + 3], d.qpos[self._obj:self._obj + 3] = p[0], p[1]
-        if len(self._mocap):
-            d.mocap_pos[:] = p[2:]
+        if self._turning:
+            qpos, mpos, mquat = self._stack(np.asarray(q, dtype=float)[None], np.array([t]))
+            d.qpos[:] = qpos[0]
+            if len(self._mocap):
+                d.mocap_pos[:] = mpos[0]
+                if mquat is not None:
+                    d.mocap_quat[:] = mquat[0]
+        else:
+            p = self._track.positions_at(t)
+            d.qpos[self._robot] = q
+            d.qpos[self._plat:self._plat + 3], d.qpos[self._obj:self._obj + 3] = p[0], p[1]
+            if len(self._mocap):
+                d.mocap_pos[:] = p[2:]
+            if self._predicted is not None:
+                for (p_b, quat), i in zip(self._predicted_at(np.array([t])), (self._obj, self._plat), strict=True):
+                    d.qpos[i:i + 3], d.qpos[i + 3:i + 7] = p_b[0], quat[0]
         mujoco.mj_kinematics(self.model, d)
         mujoco.mj_collision(self.model, d)
         self.checks += 1
+        return d
+
+    def state_slack(self, q: Array, t: float, stop_below: float) -> Array | None:
+        """Slack (n_pairs,) m of one state (q (12,) rad, t s) as `slacks`, or None if its smallest slack is below
+        stop_below. The planner's most frequent query (the new end of each motion): it writes only what changes
+        into MuJoCo's data and reads the contacts once (2-3x fewer numpy calls than `slacks` on one state)."""
+        d = self._pass_one(q, t)
         out = self.far_slack_m.copy()
         sp, a, b, radii = self._spheres
         if sp.size:
@@ -389,7 +403,8 @@ class SceneChecker:
 
     def is_clear(self, q: Array, t: float) -> bool:
         """Whether configuration q (12,) is valid at time t (s)."""
-        return self.first_collision(q, np.array([t])) < 0
+        self._pass_one(q, float(t))
+        return not self._violated()
 
     def contacts(self, q: Array, t: float) -> list[Contact]:
         """The checked pairs closer than a valid state keeps at (q, t), closest first (for messages)."""

@@ -160,7 +160,7 @@ def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Arr
         r = solve_palm_ik(arms, arm, goal, seed, lim, tol=IK_TOL)
         if r.error < best_error:
             best_error = r.error
-            best = pose_error(palm_placement(arms, arms.new_data(), r.q_rad, arm), goal)
+            best = pose_error(palm_placement(arms, arms.scratch, r.q_rad, arm), goal)
         if not r.converged:
             continue
         q_arm = closest_turn(r.q_rad[sl], q0[sl], lo, hi)
@@ -186,7 +186,7 @@ def _refine_roll(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q: Array,
     q_full = q.copy()
     q_full[sl] = q_arm
     target = T_w_o * palm_in_object(s, arm, s.contact.standoff_m, roll)
-    reached = palm_placement(arms, arms.new_data(), q_full, arm)
+    reached = palm_placement(arms, arms.scratch, q_full, arm)
     if np.linalg.norm(pin.log6(reached.inverse() * target).vector) > 1e-8:  # pragma: no cover - geometry guard
         return sol
     return _Solution(q_arm, roll, float(np.linalg.norm(q_arm - q0[sl])))
@@ -194,14 +194,14 @@ def _refine_roll(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q: Array,
 
 def _grasp(s: Scenario, arms: DualArm, arm: str, q: Array, roll: float, T_w_o: pin.SE3) -> PalmGrasp:
     T_o_p = palm_in_object(s, arm, s.contact.standoff_m, roll)
-    reached = palm_placement(arms, arms.new_data(), q, arm)
+    reached = palm_placement(arms, arms.scratch, q, arm)
     return PalmGrasp(roll, T_o_p, reached)
 
 
 def _smallest_singular_value(arms: DualArm, arm: str, q_arm: Array) -> float:
     q = pin.neutral(arms.model)
     q[arms.q_slice[arm]] = q_arm
-    return float(np.linalg.svd(palm_jacobian(arms, arms.new_data(), q, arm), compute_uv=False)[-1])
+    return float(np.linalg.svd(palm_jacobian(arms, arms.scratch, q, arm), compute_uv=False)[-1])
 
 
 def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, deadline: Deadline | None = None, *,

@@ -40,7 +40,7 @@ def solve_palm_ik(
 
     Newton steps dq = J^T (J J^T + damping I)^-1 e on the error e = log6(T^-1 T_target) in the palm frame
     (J: local-frame palm Jacobian), each step clipped to max_step_rad and projected into the joint limits."""
-    data = arm_model.new_data()
+    data = arm_model.scratch
     q = np.array(q_seed_rad, dtype=float)
     sl = arm_model.q_slice[arm]
     lo, hi = np.asarray(limits.position_min_rad), np.asarray(limits.position_max_rad)

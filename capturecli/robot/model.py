@@ -6,8 +6,9 @@ q, v and MuJoCo's robot qpos, qvel share this order (tests check it).
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING, Literal
 
 import pinocchio as pin
@@ -44,6 +45,20 @@ class DualArm:
 
     def new_data(self) -> pin.Data:
         return self.model.createData()
+
+    @property
+    def scratch(self) -> pin.Data:
+        """One pin.Data of this model per thread, to compute in and read at once (shared: never hold it across a
+        call). A posture search made ~5,000 Data objects per search (0.4 s of 1.7 s, profiled)."""
+        local = self._scratch_local
+        data = getattr(local, "data", None)
+        if data is None:
+            data = local.data = self.model.createData()
+        return data
+
+    @cached_property
+    def _scratch_local(self) -> threading.local:
+        return threading.local()
 
 
 def arm_joint_names(arm: str) -> list[str]:

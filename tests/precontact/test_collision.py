@@ -21,6 +21,7 @@ from capturecli.precontact.scene_track import SceneTrack
 from capturecli.robot.scene import build_scene, set_env, set_robot
 from capturecli.scenario import load_scenario
 from capturecli.scenario.env import object_pose_riding
+from capturecli.scenario.motion import Poses
 from capturecli.spatial import quat_wxyz_from_rotation
 from tests.helpers import SCENARIOS
 from tests.precontact.helpers import START_BLOCKER, with_obstacles
@@ -181,3 +182,31 @@ def test_checker_model_matches_the_scene(obstacle_scenario, checker) -> None:
     mujoco.mj_kinematics(scene.model, d)
     checker.slack(q[0], float(t[0]))
     np.testing.assert_allclose(checker.data.geom_xpos, d.geom_xpos, atol=1e-12)
+
+
+def test_one_state_passes_match_the_stacked_passes_with_a_prediction(obstacle_scenario) -> None:
+    """is_clear and state_slack write only what changes into MuJoCo's data: with the object and platform
+    predicted elsewhere (a closed-loop run's estimate), they still give what the stacked passes give."""
+    s = obstacle_scenario
+    checker = SceneChecker(s)
+    shift = np.array([0.03, -0.02, 0.01])
+
+    def moved(t):
+        p, R = s.platform.motion.pose_at(np.atleast_1d(t))
+        return Poses(p + shift, R)
+
+    def box(t):
+        p, R = moved(t)
+        return Poses(p + np.array([0.0, 0.0, 0.3]), R)
+
+    checker.predict_bodies(box, moved)
+    q, t = _states(s, 40, scale=0.8)
+    stacked = checker.slacks(q, t)
+    assert np.any(stacked.min(axis=1) < checker.keep_m) and np.any(stacked.min(axis=1) >= checker.keep_m)
+    for i in range(len(t)):
+        clear = checker.is_clear(q[i], float(t[i]))
+        assert clear == (checker.first_collision(q[i][None], t[i:i + 1]) < 0)
+        one = checker.state_slack(q[i], float(t[i]), checker.keep_m)
+        assert (one is None) == (stacked[i].min() < checker.keep_m)
+        if one is not None:
+            np.testing.assert_array_equal(one, stacked[i])
