@@ -253,18 +253,14 @@ class Retargeter:
         from capturecli.errors import StageFailed
         from capturecli.precontact.postures import precontact_posture
 
-        tried = [0]
-
         def carries(q: Array, grasps: dict) -> bool:  # noqa: ANN001
-            tried[0] += 1  # the nearest few collision-free postures only: each check is about 30 IK solves
-            return tried[0] <= MAX_CARRY_CANDIDATES and not self._carry(
-                q, {a: g.T_object_palm for a, g in grasps.items()}, predict)
+            return not self._carry(q, {a: g.T_object_palm for a, g in grasps.items()}, predict)
 
-        try:
+        try:  # the nearest few collision-free postures only: each carry check is about 30 IK solves
             posture = precontact_posture(self.s, self.arm_model, self.checker, T_world_object=T_W_O,
                                          q_ref_rad=q_final,
                                          min_singular_value=CARRY_MIN_SINGULAR_VALUE,
-                                         accept=carries, starts=self.branches)
+                                         accept=carries, max_refused=MAX_CARRY_CANDIDATES, starts=self.branches)
         except StageFailed as e:
             return None, self.T_O_palm, f"no other posture: {e.message}"
         why = self._singular(posture.q_rad)

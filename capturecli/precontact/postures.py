@@ -208,6 +208,7 @@ def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, deadli
                        T_world_object: pin.SE3 | None = None, q_ref_rad: Array | None = None,
                        min_singular_value: float = 0.0,
                        accept: Callable[[Array, dict[str, PalmGrasp]], bool] | None = None,
+                       max_refused: int | None = None,
                        starts: dict[str, list[tuple[float, Array]]] | None = None) -> PrecontactPosture:
     """q_T for scenario `s`. Raises StageFailed naming the arm and distance if a palm target is out of reach,
     or the closest colliding pair if every posture is in collision at T; TimedOut if `deadline` passes.
@@ -215,7 +216,8 @@ def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, deadli
     T_world_object: where the object is at T (default: where it rides the platform to); q_ref_rad: the
     posture to stay close to (default: the start); min_singular_value: leave out IK solutions whose palm
     Jacobian's smallest singular value is below it; accept: leave out postures (q, grasps) for which it is
-    False; starts: IK starts per arm (roll, joint angles), e.g. an earlier search's `solutions`, instead of the
+    False, and stop after max_refused such refusals (nearest first: the search's time bound when accept is
+    costly); starts: IK starts per arm (roll, joint angles), e.g. an earlier search's `solutions`, instead of the
     random seeds (far fewer IK solves, each from a nearby solution). A closed-loop run re-targets with these
     (closedloop/retarget.py)."""
     T = s.phases.precontact_end_s
@@ -251,6 +253,10 @@ def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, deadli
         grasps = {arm: _grasp(s, arms, arm, q, chosen[arm].roll_rad, T_w_o) for arm in ARMS}
         if accept is not None and not accept(q, grasps):
             rejected += 1
+            if max_refused is not None and rejected >= max_refused:
+                raise StageFailed(f"none of the {rejected} collision-free pre-contact postures nearest the current "
+                                  f"one is acceptable (refused by the caller's check; {k + 1} of {len(combos)} "
+                                  "pairs of IK solutions looked at)")
             continue
         return PrecontactPosture(q, grasps, T_w_o, {arm: len(sols[arm]) for arm in ARMS}, solutions)
     if rejected:
