@@ -110,3 +110,23 @@ def test_a_target_within_the_bound_but_out_of_ik_reach_says_how_far_in_units(def
     assert found, err.value.message
     assert float(found.group(1)) == pytest.approx(1.15, abs=0.01)
     assert 0.05 < float(found.group(2)) < 0.5 and float(found.group(3)) < np.pi
+
+
+def test_a_callers_check_refuses_postures_nearest_first_and_bounds_the_search(default_scenario) -> None:
+    """The search gives the first collision-free posture the caller's check accepts, and with max_refused stops
+    after that many refusals (a closed-loop re-target's time bound)."""
+    s = default_scenario
+    arms, checker = load_dual_arm(s.robot), SceneChecker(s)
+    asked: list[np.ndarray] = []
+
+    def third(q, grasps) -> bool:  # noqa: ANN001
+        asked.append(q.copy())
+        return len(asked) == 3
+
+    posture = precontact_posture(s, arms, checker, accept=third)
+    np.testing.assert_array_equal(posture.q_rad, asked[2])
+    assert len({a.tobytes() for a in asked}) == 3  # three different postures were asked about
+    asked.clear()
+    with pytest.raises(StageFailed, match=r"none of the 2 collision-free pre-contact postures nearest the current one"):
+        precontact_posture(s, arms, checker, accept=lambda q, g: asked.append(q) is not None, max_refused=2)
+    assert len(asked) == 2
