@@ -96,7 +96,7 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
                 return (f"the {a} palm cannot follow the box it carries at t = {t:.2f} s within the joint limits "
                         f"(pose error {r.error:.2g} in m and rad)")
             q = r.q_rad
-        if checker is not None:
+        if checker is not None and checker.closest_without_object_m(q, t) < CARRY_CLEARANCE_M:
             hits = [c for c in checker.contacts(q, t)
                     if "object" not in (c.geom_a, c.geom_b) and c.distance_m < CARRY_CLEARANCE_M]
             if hits:

@@ -123,6 +123,7 @@ class SceneChecker:
             a, b = m.geom(p.geom_a).id, m.geom(p.geom_b).id
             self._pair_of[a, b] = self._pair_of[b, a] = k
         self._pair_key = self._pair_of.ravel()  # the pair of geoms (a, b) at a * ngeom + b
+        self._object_geom = m.geom("object").id
         # Margins: each pair's whole look-ahead, or only what tells a valid state (for pairs whose distance is
         # not asked for: MuJoCo then skips their narrow phase when they are far, most of a motion check's cost).
         # (MuJoCo's compiler orders the pairs its own way: `_model_pair[k]` is pair k's index in the model.)
@@ -405,6 +406,16 @@ class SceneChecker:
         """Whether configuration q (12,) is valid at time t (s)."""
         self._pass_one(q, float(t))
         return not self._violated()
+
+    def closest_without_object_m(self, q: Array, t: float) -> float:
+        """The smallest distance (m) at (q, t) among the checked pairs that do not involve the object (inf if
+        none is reported within its margin): the carry check's test, without building `contacts`' messages."""
+        d = self._pass_one(q, float(t))
+        n = d.ncon
+        if not n:
+            return float("inf")
+        keep = (d.contact.geom[:n] != self._object_geom).all(axis=1)
+        return float(d.contact.dist[:n][keep].min()) if keep.any() else float("inf")
 
     def contacts(self, q: Array, t: float) -> list[Contact]:
         """The checked pairs closer than a valid state keeps at (q, t), closest first (for messages)."""
