@@ -261,7 +261,10 @@ class SceneChecker:
             stop = stop_below
         qpos, mpos, mquat = self._stack(np.atleast_2d(q), t)
         m = self.model
-        if pairs is not None:  # the other pairs need only tell whether a state is valid
+        # With pairs, the other pairs need only tell whether a state is valid: their margins are cut for the pass,
+        # and their columns are not returned (on penetrating states MuJoCo's cylinder distances then come out
+        # smaller, never larger, than with the whole margin: safe for the stop test, not to be read as slacks).
+        if pairs is not None:
             margin = self._margin_valid.copy()
             j = self._model_pair[pairs]
             margin[j] = self._margin_full[j]
@@ -340,8 +343,9 @@ class SceneChecker:
 
     def state_slack(self, q: Array, t: float, stop_below: float) -> Array | None:
         """Slack (n_pairs,) m of one state (q (12,) rad, t s) as `slacks`, or None if its smallest slack is below
-        stop_below. The planner's most frequent query (the new end of each motion): it writes only what changes
-        into MuJoCo's data and reads the contacts once (2-3x fewer numpy calls than `slacks` on one state)."""
+        stop_below (at most keep_m, as the planner passes: a state below the smallest valid distance is None).
+        The planner's most frequent query (the new end of each motion): it writes only what changes into
+        MuJoCo's data and reads the contacts once (2-3x fewer numpy calls than `slacks` on one state)."""
         d = self._pass_one(q, t)
         out = self.far_slack_m.copy()
         sp, a, b, radii = self._spheres
