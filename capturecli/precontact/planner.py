@@ -19,6 +19,7 @@ motion's first states).
 
 from __future__ import annotations
 
+import math
 import time
 from typing import NamedTuple
 
@@ -132,8 +133,8 @@ def plan_space_time(
     t0, c0 = time.perf_counter(), time.process_time()
     stop = ob.timedPlannerTerminationCondition(timeout_s)
     if max_checks is not None or max_motions is not None:
-        budget = checks0 + (max_checks if max_checks is not None else 1 << 62)
-        motion_budget = motions0 + (max_motions if max_motions is not None else 1 << 62)
+        budget = checks0 + max_checks if max_checks is not None else math.inf
+        motion_budget = motions0 + max_motions if max_motions is not None else math.inf
         tally, checker = edges.tally, edges.checker
         stop = ob.plannerOrTerminationCondition(
             stop, ob.PlannerTerminationCondition(lambda: checker.checks >= budget or tally[0] >= motion_budget))

@@ -127,6 +127,11 @@ def test_a_callers_check_refuses_postures_nearest_first_and_bounds_the_search(de
     np.testing.assert_array_equal(posture.q_rad, asked[2])
     assert len({a.tobytes() for a in asked}) == 3  # three different postures were asked about
     asked.clear()
+
+    def never(q, grasps) -> bool:  # noqa: ANN001
+        asked.append(q.copy())
+        return False
+
     with pytest.raises(StageFailed, match=r"none of the 2 collision-free pre-contact postures nearest the current one"):
-        precontact_posture(s, arms, checker, accept=lambda q, g: asked.append(q) is not None, max_refused=2)
+        precontact_posture(s, arms, checker, accept=never, max_refused=2)
     assert len(asked) == 2

@@ -27,6 +27,19 @@ def _shipped(name: str) -> dict[str, Any]:
     return data
 
 
+def _model_text(name: str) -> str:
+    """The text of shipped robot `name`'s model file."""
+    return Path(_shipped(name)["source"]["file"]).read_text()
+
+
+def _on_model(tmp_path: Path, name: str, file_name: str, text: str) -> dict[str, Any]:
+    """Shipped robot `name`'s data on model text `text`, written to tmp_path / file_name."""
+    (tmp_path / file_name).write_text(text)
+    data = _shipped(name)
+    data["source"]["file"] = file_name
+    return data
+
+
 def _write(tmp_path: Path, data: dict[str, Any], name: str = "robot.yaml") -> Path:
     p = tmp_path / name
     p.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -65,13 +78,9 @@ def test_model_file_not_found(tmp_path: Path) -> None:
 
 
 def test_mesh_not_found_and_a_mesh_mujoco_cannot_read(tmp_path: Path) -> None:
-    xml = robot_path("ur5_pair").parent / "ur5_pair" / "dual_ur5.xml"
-    text = xml.read_text().replace("<worldbody>", '<asset><mesh name="shell" file="meshes/shell.stl"/></asset>\n'
-                                   "  <worldbody>", 1)
-    (tmp_path / "dual_ur5.xml").write_text(text)
-    data = _shipped("ur5_pair")
-    data["source"]["file"] = "dual_ur5.xml"
-    robot_file = _write(tmp_path, data)
+    text = _model_text("ur5_pair").replace("<worldbody>", '<asset><mesh name="shell" file="meshes/shell.stl"/>'
+                                           "</asset>\n  <worldbody>", 1)
+    robot_file = _write(tmp_path, _on_model(tmp_path, "ur5_pair", "dual_ur5.xml", text))
     message = _error(robot_file)
     assert "source.file (line" in message and "mesh 'meshes/shell.stl' not found" in message
     (tmp_path / "dual_ur5.xml").write_text(text.replace("shell.stl", "shell.dae"))
@@ -81,12 +90,8 @@ def test_mesh_not_found_and_a_mesh_mujoco_cannot_read(tmp_path: Path) -> None:
 
 
 def test_urdf_mesh_not_found(tmp_path: Path) -> None:
-    urdf = robot_path("valkyrie").parent / "valkyrie" / "valkyrie.urdf"
-    text = urdf.read_text().replace('<box size=', '<mesh filename="package://val_description/model/meshes/x.stl"/>'
-                                    '<box size=', 1)
-    (tmp_path / "v.urdf").write_text(text)
-    data = _shipped("valkyrie")
-    data["source"]["file"] = "v.urdf"
+    data = _valkyrie_urdf(tmp_path, ('<box size=', '<mesh filename="package://val_description/model/meshes/x.stl"/>'
+                                                  '<box size='))
     assert "mesh 'package://val_description/model/meshes/x.stl' not found" in _error(_write(tmp_path, data))
 
 
@@ -198,14 +203,12 @@ def test_collision_geometry_is_the_models_or_fitted_primitives(tmp_path: Path, c
 
     (tmp_path / "meshes").mkdir()
     _box_stl(tmp_path / "meshes" / "forearm.stl", (0.04, 0.04, 0.15))
-    xml = (robot_path("ur5_pair").parent / "ur5_pair" / "dual_ur5.xml").read_text()
+    xml = _model_text("ur5_pair")
     xml = xml.replace("<worldbody>", '<asset><mesh name="forearm_shell" file="forearm.stl"/></asset>\n  <worldbody>', 1)
     xml = xml.replace('<compiler angle="radian"', '<compiler meshdir="meshes" angle="radian"', 1)
     xml = re.sub(r'<geom name="left_forearm_link_c0" [^>]*/>', '<geom name="left_forearm_link_c0" class='
                  '"robot_collision" type="mesh" mesh="forearm_shell" pos="0 0 0.2"/>', xml, count=1)
-    (tmp_path / "dual_ur5.xml").write_text(xml)
-    data = _shipped("ur5_pair")
-    data["source"]["file"] = "dual_ur5.xml"
+    data = _on_model(tmp_path, "ur5_pair", "dual_ur5.xml", xml)
     data["collision"] = collision
     robot = load_robot(_write(tmp_path, data))
     g = robot.mj_model.geom("left_forearm_link_c0")
@@ -229,24 +232,19 @@ def test_a_urdf_arm_base_must_be_a_fixed_link(tmp_path: Path) -> None:
 
 def _valkyrie_urdf(tmp_path: Path, *edits: tuple[str, str]) -> dict[str, Any]:
     """The shipped Valkyrie's robot data on a copy of its URDF with each (old, new) of `edits` made (once)."""
-    text = (robot_path("valkyrie").parent / "valkyrie" / "valkyrie.urdf").read_text()
+    text = _model_text("valkyrie")
     for old, new in edits:
         assert old in text
         text = text.replace(old, new, 1)
-    (tmp_path / "v.urdf").write_text(text)
-    data = _shipped("valkyrie")
-    data["source"]["file"] = "v.urdf"
-    return data
+    return _on_model(tmp_path, "valkyrie", "v.urdf", text)
 
 
 def test_an_mjcf_in_degrees_gives_mujoco_the_limits_in_rad(tmp_path: Path) -> None:
     """MJCF's default angle unit is the degree: MuJoCo's joint ranges must still be the limits in rad."""
-    xml = (robot_path("ur5_pair").parent / "ur5_pair" / "dual_ur5.xml").read_text()
+    xml = _model_text("ur5_pair")
     xml = re.sub(r'range="([^" ]+) ([^" ]+)"', lambda m: f'range="{np.degrees(float(m[1])):.17g} '
                  f'{np.degrees(float(m[2])):.17g}"', xml.replace('angle="radian" ', ""))
-    (tmp_path / "deg.xml").write_text(xml)
-    data = _shipped("ur5_pair")
-    data["source"]["file"] = "deg.xml"
+    data = _on_model(tmp_path, "ur5_pair", "deg.xml", xml)
     data["arms"]["right"]["limits"]["position_max_rad"] = [None, 1.0, None, None, None, None]
     robot, rad = load_robot(_write(tmp_path, data)), load_robot("ur5_pair")
     for arm, a in robot.arms.items():
@@ -337,15 +335,13 @@ def test_limit_overrides_reach_both_models_and_cannot_widen_the_models(tmp_path:
 def test_sensors_of_dropped_actuators_and_locked_joints_go_with_them(tmp_path: Path) -> None:
     import mujoco
 
-    xml = (robot_path("ur5_pair").parent / "ur5_pair" / "dual_ur5.xml").read_text()
+    xml = _model_text("ur5_pair")
     xml = xml.replace("<worldbody>", '<worldbody><body name="flag" pos="0 0 2"><joint name="flag_hinge" '
                       'axis="0 0 1"/><geom type="sphere" size="0.01" mass="0.1"/></body>', 1)
     extra = ('<actuator><position name="elbow_servo" joint="left_elbow" kp="100"/></actuator><sensor>'
              '<actuatorfrc actuator="elbow_servo"/><jointpos joint="flag_hinge"/><jointpos joint="left_elbow"/>'
              '</sensor>')
-    (tmp_path / "s.xml").write_text(xml.replace("</mujoco>", extra + "</mujoco>"))
-    data = _shipped("ur5_pair")
-    data["source"]["file"] = "s.xml"
+    data = _on_model(tmp_path, "ur5_pair", "s.xml", xml.replace("</mujoco>", extra + "</mujoco>"))
     robot = load_robot(_write(tmp_path, data))  # flag_hinge is locked (lock_unlisted)
     mj = robot.mj_model
     assert not (mj.sensor_type == mujoco.mjtSensor.mjSENS_ACTUATORFRC).any()
