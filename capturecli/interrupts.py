@@ -31,6 +31,8 @@ from capturecli.errors import EXIT_SIGINT, EXIT_SIGTERM
 
 SIGNAL_EXIT = {signal.SIGINT: EXIT_SIGINT, signal.SIGTERM: EXIT_SIGTERM}
 _received: list[int] = []  # signals received since the handlers were installed
+_raised: list[int] = []  # the signal raised as Interrupted (at most one per scope)
+_deferred: list[int] = []  # signals that arrived during an import, to be delivered again
 
 
 class Interrupted(BaseException):
@@ -49,14 +51,40 @@ class Interrupted(BaseException):
         return signal.Signals(self.signum).name
 
 
+IMPORT_RETRY_S = 0.05  # how soon a signal that arrived during an import is delivered again
+
+
+def _importing(frame: FrameType | None) -> bool:
+    """Whether Python is inside an import (a native module's initialisation may be running our handler)."""
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
+
+
 def _handler(signum: int, frame: FrameType | None) -> None:
-    _received.append(signum)
+    redelivered = signum in _deferred
+    if redelivered:
+        _deferred.remove(signum)
+    else:
+        _received.append(signum)
     if _worker and not _case_running:  # an idle sweep worker has nothing to clean up
         os._exit(SIGNAL_EXIT.get(signal.Signals(signum), 128 + signum))
-    if len(_received) == 1:
-        raise Interrupted(signum)
     if len(_received) >= 3:  # the cleanup itself is stuck: leave now
         os._exit(SIGNAL_EXIT.get(signal.Signals(signum), 128 + signum))
+    if _raised:
+        return
+    if _importing(frame):
+        # Raising here would cross a native module's initialisation (OMPL's nanobind aborts the process on it,
+        # seen as exit -6 when Ctrl-C met the planner's first import): deliver the signal again just after.
+        _deferred.append(signum)
+        timer = threading.Timer(IMPORT_RETRY_S, os.kill, (os.getpid(), signum))
+        timer.daemon = True
+        timer.start()
+        return
+    _raised.append(signum)
+    raise Interrupted(signum)
 
 
 def pending() -> int | None:
@@ -78,13 +106,17 @@ def handling_signals() -> Iterator[None]:
         yield
         return
     previous = {s: signal.signal(s, _handler) for s in SIGNAL_EXIT}
-    _received.clear()
+    _clear()
     try:
         yield
     finally:
         for s, h in previous.items():
             signal.signal(s, h)
-        _received.clear()  # a signal belongs to the scope it arrived in
+        _clear()  # a signal belongs to the scope it arrived in
+
+
+def _clear() -> None:
+    _received.clear(), _raised.clear(), _deferred.clear()
 
 
 def _die_with_parent(parent: int) -> None:

@@ -147,3 +147,21 @@ def test_an_error_caused_by_a_signal_exits_as_the_signal(monkeypatch: pytest.Mon
     assert e.value.code == 143
     err = capsys.readouterr().err
     assert "interrupted" in err and "internal error" not in err
+
+
+def test_a_signal_during_an_import_is_raised_once_the_import_is_done(tmp_path: Path, monkeypatch) -> None:
+    """Raising inside a module's import can cross a native module's initialisation (OMPL aborted the process
+    when Ctrl-C met the planner's first import): the signal is delivered again once the import has finished."""
+    from capturecli.interrupts import Interrupted, handling_signals
+
+    (tmp_path / "slow_to_import.py").write_text(
+        "import os, signal, time\n"
+        "os.kill(os.getpid(), signal.SIGINT)\n"
+        "time.sleep(0.3)\n"
+        "FINISHED = True\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    with pytest.raises(Interrupted) as e, handling_signals():
+        import slow_to_import  # noqa: F401
+        time.sleep(1.0)
+    assert e.value.exit_code == 130
+    assert sys.modules["slow_to_import"].FINISHED  # the import ran to its end before the signal was raised
