@@ -109,6 +109,14 @@ def _scenario_data(path: Path, s: Scenario) -> dict[str, Any]:
             "postcontact_start_rate": xd0, "scenario": s.model_dump(mode="json")}
 
 
+def _workspace_warning(s: Scenario) -> str:
+    """The workspace check of the scenario's capture (robot/workspace.py): '' if it fits."""
+    from capturecli.robot.model import load_dual_arm
+    from capturecli.robot.workspace import workspace_warning
+
+    return workspace_warning(s, load_dual_arm(s.robot))
+
+
 def _is_sweep(path: Path) -> bool:
     """Whether a YAML file is a sweep (a mapping with `base` and `parameters`) rather than a scenario."""
     from capturecli.yamlio import parse_yaml
@@ -177,8 +185,11 @@ def validate(
             report(None, *sweep_tables(plan, all_cases), f"ok {f} (sweep)", quiet=quiet or json_out)
         else:
             s = load_scenario(f)
-            results.append(_scenario_data(f, s))
+            warning = _workspace_warning(s)
+            results.append({**_scenario_data(f, s), "warnings": [warning] if warning else []})
             report(None, scenario_table(s), f"ok {f}", quiet=quiet or json_out)
+            if warning and not json_out:
+                console.print(f"[yellow]warning[/] {f}: {warning}", highlight=False, soft_wrap=True)
     if json_out:
         report(results, json_out=True)
 

@@ -49,9 +49,10 @@ def robustness(
         t.add_row("failed", f"{count} x {kind}")
     if r.summary.get("median_trial_s") is not None:
         t.add_row("time", f"{r.summary['median_trial_s']:.1f} s per trial (median, in its worker)")
-    if r.summary.get("max_retarget_decision_s") is not None:
-        t.add_row("re-target decisions", f"longest {r.summary['max_retarget_decision_s']:.2f} s (wall), budget "
-                  f"{r.summary['retarget_budget_s']:g} s (retarget.replan_lead_s)")
+    if r.summary.get("max_retarget_decision_cpu_s") is not None:
+        t.add_row("re-target decisions", f"longest {r.summary['max_retarget_decision_cpu_s']:.2f} s CPU "
+                  f"({r.summary['max_retarget_decision_s']:.2f} s wall), budget {r.summary['retarget_budget_s']:g} s "
+                  "CPU (retarget.replan_lead_s)")
     report({**r.summary, "files": [str(p) for p in r.files]}, t, "wrote " + ", ".join(str(p) for p in r.files),
            json_out=json_out, quiet=quiet)
 

@@ -34,7 +34,7 @@ import pinocchio as pin
 
 from capturecli.contact.references import palm_roll
 from capturecli.robot.grasp import palm_in_object
-from capturecli.robot.ik import solve_palm_ik
+from capturecli.robot.ik import STALL_ITERATIONS, solve_palm_ik
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import DualArm, palm_jacobian
 from capturecli.spatial import Array, rotation_from_rpy
@@ -91,7 +91,7 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
         carrying = t > s.phases.contact_end_s + 1e-9
         for a in ARMS:
             r = solve_palm_ik(arm_model, a, T_W_O * contact[a], q, s.robot.limits, tol=IK_TOLERANCE,
-                              max_step_rad=IK_STEP_RAD, max_iterations=400)
+                              max_step_rad=IK_STEP_RAD, max_iterations=400, stall_iterations=STALL_ITERATIONS)
             if not r.converged:
                 return (f"the {a} palm cannot follow the box it carries at t = {t:.2f} s within the joint limits "
                         f"(pose error {r.error:.2g} in m and rad)")

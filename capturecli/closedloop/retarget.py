@@ -28,7 +28,7 @@ import pinocchio as pin
 from capturecli.closedloop.carried_path import CARRY_MIN_SINGULAR_VALUE, carried_box_path, carry_problem
 from capturecli.closedloop.precontact_motion import Correction, PrecontactMotion
 from capturecli.closedloop.replan import replan_tail
-from capturecli.robot.ik import solve_palm_ik
+from capturecli.robot.ik import STALL_ITERATIONS, solve_palm_ik
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import DualArm, palm_jacobian, palm_placement
 from capturecli.scenario.motion import Poses
@@ -51,8 +51,9 @@ MAX_CARRY_CANDIDATES = 8
 
 class RetargetEvent(NamedTuple):
     """One re-target decision at t_s: whether the bent motion was accepted, how far the palm targets moved
-    (m), why it was refused ('' if accepted), the collision checks spent and the wall time it took (s), and where
-    an accepted re-plan took over."""
+    (m), why it was refused ('' if accepted), the collision checks spent, the wall time it took and its CPU time
+    (s: the thread's, what the computation costs on one core whatever else shares the machine), and where an
+    accepted re-plan took over."""
 
     t_s: float
     accepted: bool
@@ -61,6 +62,7 @@ class RetargetEvent(NamedTuple):
     checks: int
     wall_s: float
     replanned_from_s: float = float("nan")  # a re-plan's start (NaN: a bend of the current motion)
+    cpu_s: float = float("nan")
 
 
 ObjectPrediction = Callable[[Array], tuple[Array, Array]]  # t (n,) -> (p (n, 3), R (n, 3, 3)) in W
@@ -152,7 +154,7 @@ class Retargeter:
         self.next_s = t_s + 1.0 / self.cfg.rate_hz
         if prediction_std_m > self.cfg.max_prediction_std_m:
             return None
-        wall0 = time.perf_counter()
+        wall0 = (time.perf_counter(), time.thread_time())
         p_T, R_T = (a[0] for a in predict(np.array([self.T])))
         T_W_O = pin.SE3(R_T, p_T)
         q_final = self.motion.final_posture_rad
@@ -187,7 +189,7 @@ class Retargeter:
         return self._replan(t_s, row, shift, q_new, grasps, f"bending: {reason}", checks, wall0)
 
     def _replan(self, t_s: float, row: int, shift: float, q_new: Array, grasps: dict[str, pin.SE3], bend: str,
-                checks: int, wall0: float) -> RetargetEvent:
+                checks: int, wall0: tuple[float, float]) -> RetargetEvent:
         """Re-plan the motion from `replan_lead_s` after now to q_new (replan.py); the decision."""
         row0 = row + self._lead_rows
         t0 = float(self.motion.plan.t_s[min(row0, self.motion.plan.t_s.size - 1)])
@@ -223,7 +225,8 @@ class Retargeter:
         q_new = q_final.copy()
         for a in ARMS:
             r = solve_palm_ik(self.arm_model, a, wanted[a], q_new, self.s.robot.limits, tol=IK_TOLERANCE,
-                              max_step_rad=IK_STEP_RAD, max_iterations=IK_ITERATIONS)
+                              max_step_rad=IK_STEP_RAD, max_iterations=IK_ITERATIONS,
+                              stall_iterations=STALL_ITERATIONS)
             if not r.converged:
                 return None, f"no IK solution near the current posture for the {a} palm (pose error {r.error:.2g})"
             q_new = r.q_rad
@@ -298,8 +301,9 @@ class Retargeter:
             return f"the bent motion collides at t = {t[hit]:.2f} s ({what})", spent
         return "", spent
 
-    def _record(self, t_s: float, accepted: bool, shift: float, reason: str, checks: int, wall0: float,
-                replanned_from_s: float = float("nan")) -> RetargetEvent:
-        e = RetargetEvent(t_s, accepted, shift, reason, checks, time.perf_counter() - wall0, replanned_from_s)
+    def _record(self, t_s: float, accepted: bool, shift: float, reason: str, checks: int,
+                wall0: tuple[float, float], replanned_from_s: float = float("nan")) -> RetargetEvent:
+        e = RetargetEvent(t_s, accepted, shift, reason, checks, time.perf_counter() - wall0[0], replanned_from_s,
+                          time.thread_time() - wall0[1])
         self.events.append(e)
         return e

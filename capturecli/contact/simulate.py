@@ -369,8 +369,10 @@ def simulate_capture(
                   "controller_steps": float(np.count_nonzero(k_ref[sl] >= 0)), "physics_s": wall_phys,
                   "assemble_s": time.perf_counter() - wall2, "sim_time_s": float(log.t_s[-1] - log.t_s[0]),
                   "physics_steps": float((steps - 1) * n_sub)}
-    if retargeting.retargeter is not None:  # the longest pre-contact decision (its budget: replan_lead_s)
-        log.timing["retarget_max_s"] = max((e.wall_s for e in retargeting.retargeter.events), default=0.0)
+    if retargeting.retargeter is not None:  # the longest pre-contact decision (its budget: replan_lead_s, in CPU)
+        events = retargeting.retargeter.events
+        log.timing["retarget_max_s"] = max((e.wall_s for e in events), default=0.0)
+        log.timing["retarget_max_cpu_s"] = max((e.cpu_s for e in events), default=0.0)
     return log
 
 
@@ -380,7 +382,7 @@ def _retarget_detail(e: object) -> str:
     assert isinstance(e, RetargetEvent)
     what = ("re-targeted" if np.isnan(e.replanned_from_s) else f"re-planned from t = {e.replanned_from_s:.2f} s") \
         if e.accepted else f"re-target refused ({e.reason})"
-    return f"{what}: the palm targets moved {e.shift_m * 1e3:.1f} mm ({e.checks} checks, {e.wall_s * 1e3:.1f} ms)"
+    return f"{what}: the palm targets moved {e.shift_m * 1e3:.1f} mm ({e.checks} checks, {e.cpu_s * 1e3:.1f} ms CPU)"
 
 
 class Replay(NamedTuple):

@@ -20,9 +20,10 @@ import pinocchio as pin
 
 from capturecli.errors import StageFailed
 from capturecli.robot.grasp import palm_in_object
-from capturecli.robot.ik import solve_palm_ik
+from capturecli.robot.ik import STALL_ITERATIONS, solve_palm_ik
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import DualArm, palm_jacobian, palm_placement
+from capturecli.robot.workspace import reach_bound_m, shoulder_distance_m
 from capturecli.scenario.env import object_pose_riding
 from capturecli.spatial import Array
 
@@ -92,23 +93,6 @@ def closest_turn(q_rad: Array, q_ref_rad: Array, lower: Array, upper: Array) -> 
     return np.where((out >= lower) & (out <= upper), out, q_rad)
 
 
-def reach_bound_m(arms: DualArm, arm: str) -> float:
-    """An upper bound on how far the palm site can be from the arm's shoulder (the shoulder-pan joint, fixed
-    on the base): the sum of the joint offsets from there to the palm (m)."""
-    m = arms.model
-    first = m.getJointId(f"{arm}_shoulder_pan")
-    last = m.frames[arms.palm_frame[arm]].parentJoint
-    total = sum(float(np.linalg.norm(m.jointPlacements[j].translation)) for j in range(first + 1, last + 1))
-    return total + float(np.linalg.norm(m.frames[arms.palm_frame[arm]].placement.translation))
-
-
-def shoulder_distance_m(arms: DualArm, arm: str, p_world_m: Array) -> float:
-    """Distance of a world point from the arm's shoulder-pan joint (m)."""
-    data = arms.new_data()
-    pin.forwardKinematics(arms.model, data, pin.neutral(arms.model))
-    return float(np.linalg.norm(p_world_m - data.oMi[arms.model.getJointId(f"{arm}_shoulder_pan")].translation))
-
-
 def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: float, best: PoseError | None
                  ) -> StageFailed:
     T = s.phases.precontact_end_s
@@ -153,11 +137,14 @@ def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Arr
             tries.append((roll, seed))
     found: list[_Solution] = []
     best_error, best = np.inf, None
+    # A search from known starts is a re-target's, within a decision's time budget: it gives up on a solve that
+    # is stuck against the joint limits (robot/ik.py); the planner's search from random seeds runs every solve out.
+    stall = None if starts is None else STALL_ITERATIONS
     for i, (roll, seed) in enumerate(tries):
         if deadline is not None:
             deadline.check("the pre-contact posture search", f"IK of the {arm} arm: {i} of {len(tries)} solves done")
         goal = target(roll)
-        r = solve_palm_ik(arms, arm, goal, seed, lim, tol=IK_TOL)
+        r = solve_palm_ik(arms, arm, goal, seed, lim, tol=IK_TOL, stall_iterations=stall)
         if r.error < best_error:
             best_error = r.error
             best = pose_error(palm_placement(arms, arms.scratch, r.q_rad, arm), goal)

@@ -99,6 +99,7 @@ def run_robustness(s: Scenario, out_dir: str | Path, trials: int, *, seed: int |
                "success_rate": rate.rate, "ci95": [rate.ci_low, rate.ci_high], "failure_causes": causes,
                "drawn": names, "median_trial_s": float(np.median(times)) if times.size else None,
                "max_retarget_decision_s": _max_finite(df, "retarget_max_decision_time_s"),
+               "max_retarget_decision_cpu_s": _max_finite(df, "retarget_max_decision_cpu_time_s"),
                "retarget_budget_s": s.estimation.retarget.replan_lead_s}
     write_json_atomic(out / "summary.json", summary)
     return RobustnessOutcome(df, rate, causes, summary, [parquet, csv, png, out / "summary.json"])

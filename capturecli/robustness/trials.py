@@ -76,6 +76,7 @@ def run_trial(case_dir: str, case_id: str, index: int, inputs: dict[str, Any], s
         row.update(status="ok" if m.success else "failed", error="" if m.success else m.failure)
         row["sim_wall_time_s"] = log.timing["setup_s"] + log.timing["loop_s"] + log.timing["assemble_s"]
         row["retarget_max_decision_time_s"] = log.timing.get("retarget_max_s", float("nan"))
+        row["retarget_max_decision_cpu_time_s"] = log.timing.get("retarget_max_cpu_s", float("nan"))
         if keep_log:
             from capturecli.artifacts import SIMULATION_LOG, ArtifactWriter
             from capturecli.artifacts.simulation_log import write_simulation_channels
