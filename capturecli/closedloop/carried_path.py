@@ -27,7 +27,7 @@ carries them.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -57,16 +57,23 @@ CARRY_CLEARANCE_M = 0.005
 CARRY_SPEED_FRACTION = 0.3  # of each joint's speed limit, averaged over a sample interval (peaks are higher)
 
 
-def carried_box_path(s: Scenario, post: ObjectTrajectory, predict: ObjectPrediction) -> list[tuple[float, pin.SE3]]:
+def post_rows(post: ObjectTrajectory, step_s: float = POST_STEP_S) -> Array:
+    """Indices of the post-contact trajectory's rows about step_s apart (s), from its first row (int, increasing)."""
+    return np.unique(np.searchsorted(post.t_s, np.arange(post.t_s[0], post.t_s[-1] + 1e-9, step_s)).clip(
+        0, post.t_s.size - 1))
+
+
+def carried_box_path(s: Scenario, post: ObjectTrajectory, predict: ObjectPrediction, *,
+                     post_step_s: float = POST_STEP_S) -> list[tuple[float, pin.SE3]]:
     """(t, T_W_O) of the box from the end of pre-contact to the end of post-contact, as the estimate predicts it
-    (see the module docstring)."""
+    (see the module docstring): riding every CONTACT_STEP_S to the end of contact, then the rows
+    `post_rows(post, post_step_s)[1:]` of the post-contact trajectory."""
     T, t_c = s.phases.precontact_end_s, s.phases.contact_end_s
     t_ride = np.r_[np.arange(T, t_c, CONTACT_STEP_S), t_c]
     p, R = predict(t_ride)
     out = [(float(t), pin.SE3(R[k], p[k])) for k, t in enumerate(t_ride)]
     R_c, p_c = R[-1], p[-1]
-    k_post = np.unique(np.searchsorted(post.t_s, np.arange(post.t_s[0], post.t_s[-1] + 1e-9, POST_STEP_S)).clip(
-        0, post.t_s.size - 1))
+    k_post = post_rows(post, post_step_s)
     R0_T = rotation_from_rpy(post.x[0, 3:6]).T
     for k in k_post[1:]:
         x = post.x[k]
@@ -75,13 +82,41 @@ def carried_box_path(s: Scenario, post: ObjectTrajectory, predict: ObjectPredict
     return out
 
 
+class PalmsOnBox(NamedTuple):
+    """Both palms moved onto the box: the posture q_rad (12,), or the arm whose IK did not converge ('' if none)
+    with its pose error (m and rad; q_rad then holds that arm's last iterate, within the joint limits)."""
+
+    q_rad: Array
+    arm: str
+    error: float
+
+
+def contact_placements(s: Scenario, T_O_pre: dict[str, pin.SE3]) -> dict[str, pin.SE3]:
+    """Each palm's contact placement in O (on its face's contact point) with the roll of its pre-contact one."""
+    return {a: palm_in_object(s, a, 0.0, palm_roll(s, a, T_O_pre[a].rotation)) for a in ARMS}
+
+
+def palms_on_box(s: Scenario, arm_model: DualArm, q_rad: Array, T_W_O: pin.SE3, contact: dict[str, pin.SE3]
+                 ) -> PalmsOnBox:
+    """Both palms at T_W_O * contact[arm] by small IK steps from q_rad (the branch the controller's differential
+    IK stays on), within the joint limits."""
+    q = np.asarray(q_rad, dtype=float)
+    for a in ARMS:
+        r = solve_palm_ik(arm_model, a, T_W_O * contact[a], q, s.robot.limits, tol=IK_TOLERANCE,
+                          max_step_rad=IK_STEP_RAD, max_iterations=400)
+        if not r.converged:
+            return PalmsOnBox(r.q_rad, a, r.error)
+        q = r.q_rad
+    return PalmsOnBox(q, "", 0.0)
+
+
 def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[str, pin.SE3],
                   path: list[tuple[float, pin.SE3]], checker: SceneChecker | None = None) -> str:
     """'' if both palms can follow the box along `path` from posture q_rad (12,) with the grasp T_O_pre (each
     palm's pre-contact placement in O), else where and why not. With a checker, the arms must also stay
     CARRY_CLEARANCE_M from everything but the object they hold at every sample (the platform, the obstacles and
     each other: a Fig 7 trial's upper arm hit the platform while riding)."""
-    contact = {a: palm_in_object(s, a, 0.0, palm_roll(s, a, T_O_pre[a].rotation)) for a in ARMS}
+    contact = contact_placements(s, T_O_pre)
     v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2) * CARRY_SPEED_FRACTION
     data, threshold = arm_model.new_data(), CARRY_MIN_SINGULAR_VALUE
     q = np.asarray(q_rad, dtype=float).copy()
@@ -89,13 +124,11 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
     for t, T_W_O in path:
         q_prev = q.copy()
         carrying = t > s.phases.contact_end_s + 1e-9
-        for a in ARMS:
-            r = solve_palm_ik(arm_model, a, T_W_O * contact[a], q, s.robot.limits, tol=IK_TOLERANCE,
-                              max_step_rad=IK_STEP_RAD, max_iterations=400)
-            if not r.converged:
-                return (f"the {a} palm cannot follow the box it carries at t = {t:.2f} s within the joint limits "
-                        f"(pose error {r.error:.2g} in m and rad)")
-            q = r.q_rad
+        step = palms_on_box(s, arm_model, q, T_W_O, contact)
+        if step.arm:
+            return (f"the {step.arm} palm cannot follow the box it carries at t = {t:.2f} s within the joint "
+                    f"limits (pose error {step.error:.2g} in m and rad)")
+        q = step.q_rad
         if checker is not None and checker.closest_without_object_m(q, t) < CARRY_CLEARANCE_M:
             hits = [c for c in checker.contacts(q, t)
                     if "object" not in (c.geom_a, c.geom_b) and c.distance_m < CARRY_CLEARANCE_M]

@@ -158,12 +158,18 @@ class SceneChecker:
         self.data.qpos[:] = self._qpos0
         self.data.mocap_quat[:] = self._mocap_quat
 
-    def predict_bodies(self, object_poses: Callable[[Array], Poses], platform_poses: Callable[[Array], Poses]
-                       ) -> None:
+    def predict_bodies(self, object_poses: Callable[[Array], Poses], platform_poses: Callable[[Array], Poses],
+                       *, instants_s: Array | None = None) -> None:
         """Check against another prediction of the object and the platform from now on (a closed-loop run's
-        estimate, closedloop/retarget.py) instead of the scenario's env(t)."""
+        estimate, closedloop/retarget.py) instead of the scenario's env(t). instants_s: the single instants
+        (s) that will be checked, converted at once (one call per instant converted 0.25 ms of rotations)."""
         self._predicted = (object_poses, platform_poses)
         self._predicted_cache: dict[bytes, tuple[tuple[Array, Array], ...]] = {}
+        if instants_s is not None and len(instants_s) <= PREDICTION_CACHE:
+            t = np.asarray(instants_s, dtype=float)
+            both = [(p_b, quat_wxyz_from_rotation(R_b)) for p_b, R_b in (f(t) for f in self._predicted)]
+            for i in range(t.size):
+                self._predicted_cache[t[i:i + 1].tobytes()] = tuple((p_b[i:i + 1], q_b[i:i + 1]) for p_b, q_b in both)
 
     # ------------------------------------------------------------------ scene at many instants
     def _stack(self, q: Array, t: Array) -> tuple[Array, Array, Array | None]:
@@ -420,6 +426,21 @@ class SceneChecker:
             return float("inf")
         keep = (d.contact.geom[:n] != self._object_geom).all(axis=1)
         return float(d.contact.dist[:n][keep].min()) if keep.any() else float("inf")
+
+    def closest_holding_m(self, q: Array, t: float, held_geoms: tuple[str, ...]) -> tuple[float, float]:
+        """At (q, t): the smallest distance (m) among the checked pairs without the object, and the smallest
+        between the object and a robot geom other than held_geoms (the palms that hold it); inf where no pair is
+        reported within its margin (the carried-trajectory check, contact/arm_feasibility.py)."""
+        d = self._pass_one(q, float(t))
+        n = d.ncon
+        if not n:
+            return float("inf"), float("inf")
+        geom, dist = d.contact.geom[:n], d.contact.dist[:n]
+        on_object = (geom == self._object_geom).any(axis=1)
+        held = np.isin(geom, [self.model.geom(g).id for g in held_geoms]).any(axis=1)
+        free, touching = dist[~on_object], dist[on_object & ~held]
+        return (float(free.min()) if free.size else float("inf"),
+                float(touching.min()) if touching.size else float("inf"))
 
     def contacts(self, q: Array, t: float) -> list[Contact]:
         """The checked pairs closer than a valid state keeps at (q, t), closest first (for messages)."""
