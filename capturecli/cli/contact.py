@@ -52,6 +52,13 @@ def metrics_table(summary: dict) -> Table:
     t.add_row("final pose", f"{_f(summary['final_box_position_error_mm'])} mm and "
               f"{_f(summary['final_box_orientation_error_deg'], '.3f')} deg from the goal; "
               f"{'held' if summary['held_at_end'] else 'NOT held'} at the end")
+    arms = summary.get("arm_check")
+    if arms:
+        torque, speed = arms["peak_torque_ratio"], arms["peak_speed_ratio"]
+        t.add_row("arms (planned)", "peak torque / effort limit " + ", ".join(
+            f"{a} {p['ratio']:.2f} ({p['joint']}, t = {p['t_s']:.2f} s)" for a, p in torque.items() if p)
+            + "; peak speed / limit " + ", ".join(f"{a} {p['ratio']:.2f} ({p['joint']})"
+                                                for a, p in speed.items() if p))
     tm = summary["timing"]
     t.add_row("speed", f"{tm['sim_time_s']:.1f} s simulated in {tm['loop_s'] + tm['setup_s'] + tm['assemble_s']:.2f} s "
               f"({tm['real_time_factor']:.1f}x real time; controller {tm['controller_s']:.2f} s, physics "

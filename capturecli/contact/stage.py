@@ -1,4 +1,5 @@
-"""simulate-contact as a library call: read the two input artifacts, run the closed loop, write the
+"""simulate-contact as a library call: read the two input artifacts, check that the arms can carry the box along
+the planned trajectory (arm_feasibility.py; Infeasible, exit 3, if not), run the closed loop, write the
 simulation-log artifact (atomically, after the run), return the metrics."""
 
 from __future__ import annotations
@@ -13,10 +14,13 @@ from capturecli.artifacts import SIMULATION_LOG, ArtifactWriter
 from capturecli.artifacts.postcontact_trajectory import PostcontactTrajectory, read_postcontact_trajectory
 from capturecli.artifacts.precontact_plan import PrecontactPlan, read_precontact_plan
 from capturecli.artifacts.simulation_log import write_simulation_channels
+from capturecli.contact.arm_feasibility import CarriedCheck, check_carried_trajectory, infeasible_message
 from capturecli.contact.metrics import CaptureMetrics, capture_metrics, goal_in_world
-from capturecli.contact.references import frame_P_origin
+from capturecli.contact.references import frame_P_origin, grasp_from_posture
 from capturecli.contact.simulate import SimulationLog, simulate_capture
+from capturecli.errors import Infeasible
 from capturecli.fileio import check_output_path
+from capturecli.robot.model import load_dual_arm
 from capturecli.scenario import Scenario
 from capturecli.spatial import quat_wxyz_from_rotation
 
@@ -30,7 +34,7 @@ class ContactResult(NamedTuple):
 
 
 def _summary(s: Scenario, log: SimulationLog, metrics: CaptureMetrics, post: PostcontactTrajectory,
-             plan: PrecontactPlan) -> dict[str, Any]:
+             plan: PrecontactPlan, arms: CarriedCheck) -> dict[str, Any]:
     assert log.grasp is not None
     g = log.grasp
     timing = dict(log.timing)
@@ -54,20 +58,34 @@ def _summary(s: Scenario, log: SimulationLog, metrics: CaptureMetrics, post: Pos
         "events": [{"t_s": e.t_s, "kind": e.kind, "arm": e.arm, "detail": e.detail} for e in log.events],
         "timing": timing,
         "plan_min_clearance_m": plan.summary.get("min_clearance_m"),
+        "arm_check": arms.summary(),
     }
+
+
+def check_arms(s: Scenario, plan: PrecontactPlan, post: PostcontactTrajectory) -> CarriedCheck:
+    """The nominal carried trajectory checked against the arms' limits from the plan's final posture; raises
+    Infeasible (exit 3) naming the joint, the time and the excess when the arms cannot follow it."""
+    arm_model = load_dual_arm(s.robot)
+    grasp = grasp_from_posture(s, arm_model, plan.q_precontact_rad, check=not s.senses_object)
+    check = check_carried_trajectory(s, arm_model, plan.q_precontact_rad, grasp.T_O_pre, post.trajectory)
+    if not check.feasible:
+        raise Infeasible(infeasible_message(check))
+    return check
 
 
 def run_simulate_contact(s: Scenario, pre_path: str | Path, post_path: str | Path, out_path: str | Path, *,
                          command: str | None = None, progress: Callable[[float], None] | None = None
                          ) -> ContactResult:
     """Read the precontact-plan and postcontact-trajectory artifacts made from `s` (BadInput if they are
-    not), simulate the capture, write the simulation-log artifact to out_path."""
+    not), check the carried trajectory against the arms' limits (Infeasible if beyond them: nothing is
+    simulated or written), simulate the capture, write the simulation-log artifact to out_path."""
     check_output_path(out_path)
     plan = read_precontact_plan(pre_path, s)
     post = read_postcontact_trajectory(post_path, s)
+    arms = check_arms(s, plan, post)
     log = simulate_capture(s, plan, post, progress=progress)
     metrics = capture_metrics(s, log)
-    summary = _summary(s, log, metrics, post, plan)
+    summary = _summary(s, log, metrics, post, plan, arms)
     params = {"pre": str(pre_path), "post": str(post_path), "postcontact_method": summary["postcontact_method"],
               "period_s": s.controller.period_s, "timestep_s": s.simulation.timestep_s}
     with ArtifactWriter(out_path, SIMULATION_LOG, s, params=params, command=command) as w:

@@ -46,6 +46,9 @@ def test_simulate_contact_writes_a_simulation_log(artifacts, tmp_path: Path) -> 
     post_rows = record.phase == Phase.POSTCONTACT
     assert np.all(np.isfinite(record.F_r[post_rows])) and np.all(np.isnan(record.F_r[record.phase == 0]))
     assert np.nanmax(np.linalg.norm(record.box_position_error_m[post_rows], axis=1)) <= 2.5e-3
+    arms = summary["arm_check"]  # the carried trajectory was checked against the arms before the simulation
+    assert arms["feasible"] is True and 0.0 < arms["peak_torque_ratio"]["left"]["ratio"] < 1.0
+    assert "arms (planned)" in p.stdout
 
 
 def test_bad_inputs_exit_2_and_write_nothing(artifacts, tmp_path: Path) -> None:

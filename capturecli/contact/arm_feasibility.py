@@ -1,0 +1,326 @@
+"""Can the arms carry the box along the planned post-contact trajectory? Checked before the simulation.
+
+Both palms follow the nominal box (closedloop/carried_path.py: riding the platform from the end of pre-contact
+to the end of contact, then the optimised trajectory re-anchored there) at their contact placements, by small
+IK steps from the plan's final posture (the branch the controller stays on), every CHECK_STEP_S of
+post-contact. At each post-contact sample, with J the palm's 6x6 Jacobian (its origin's velocity and its
+angular velocity, world axes; the palm origin is the contact point):
+
+- joint speeds qd = J^-1 [v + w x r; w], the box's twist (v, w) carried to the palm origin (r from the box
+  centroid, W); accelerations qdd = J^-1 ([a + alpha x r + w x (w x r); alpha] - Jdot qd), classical;
+- joint torques tau = RNEA(q, qd, qdd) + J^T [f; m], where [f; m] is the wrench the palm applies to the object
+  (the artifact's wrench_{arm}_object, about the contact point, turned from O into world axes). Sign: the
+  object pushes back on the palm with -[f; m], and M qdd + h(q, qd) = tau + J^T (-[f; m]). pinocchio's RNEA
+  includes the rotor armature (as MuJoCo's joints do) and the scenario's gravity (off for gravity-free cases);
+  tests/contact/test_arm_feasibility.py checks tau against MuJoCo's mj_inverse with the wrench applied;
+- speeds against velocity_max_rad_s, torques against effort_max_nm (robot.limits); positions: IK stays within
+  the limits, and a palm it cannot bring onto the box names the joint at its limit (else the arm's reach);
+- clearances (precontact/collision.py, the box where it is carried): every checked pair not involving the box
+  keeps CARRY_CLEARANCE_M (the other arm, the platform, the obstacles), and so does every robot part other
+  than the two palm plates against the box they hold.
+
+While the palms ride the box on the platform only reach and clearance are judged: the contact phase's forces
+are the controller's squeeze, carried by the platform. The check follows the nominal plan only (a closed loop
+re-checks its re-targeted postures itself, closedloop/retarget.py): its speeds and torques are those of the
+desired motion, not the simulated one (the controller adds its corrections and the impedance's transients).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from capturecli.closedloop.carried_path import (
+    CARRY_CLEARANCE_M,
+    carried_box_path,
+    contact_placements,
+    palms_on_box,
+    post_rows,
+)
+from capturecli.robot.mjcf import ARMS
+from capturecli.robot.model import DualArm, arm_joint_names, palm_jacobian
+from capturecli.scenario.env import object_pose_riding, platform_pose
+from capturecli.scenario.motion import Poses
+from capturecli.spatial import Array, euler_rate_matrix, euler_rate_matrix_dot
+
+if TYPE_CHECKING:
+    from capturecli.artifacts.postcontact_trajectory import ObjectTrajectory
+    from capturecli.precontact.collision import SceneChecker
+    from capturecli.scenario import Scenario
+
+CHECK_STEP_S = 0.05  # post-contact samples (V-A: 101 over 5 s; the optimised wrenches change over ~0.5 s)
+AT_LIMIT_RAD = 1e-6  # a joint this close to a position limit is at it
+ViolationKind = Literal["reach", "position", "speed", "torque", "clearance"]
+
+
+class Violation(NamedTuple):
+    """One limit the carried trajectory breaks: which arm and joint (by name; '' for reach and clearance), the
+    first instant t_first_s it is beyond the limit, and the worst: at t_s, value against limit (rad/s, N m; for
+    reach and position: the palm's pose error (m and rad) against the IK tolerance; clearance: m), ratio value /
+    limit (clearance: limit / distance)."""
+
+    kind: ViolationKind
+    arm: str
+    joint: str
+    t_first_s: float
+    t_s: float
+    value: float
+    limit: float
+    ratio: float
+    detail: str = ""
+
+    def describe(self) -> str:
+        """One sentence: what, which joint, when, by how much."""
+        if self.kind in ("speed", "torque"):
+            unit, what = ("rad/s", "speed") if self.kind == "speed" else ("N m", "effort")
+            return (f"from t = {self.t_first_s:.2f} s the {self.arm} arm's joint {self.joint} needs more than its "
+                    f"{what} limit of {self.limit:.3g} {unit}: up to {self.value:.3g} {unit} ({self.ratio:.2f}x) at "
+                    f"t = {self.t_s:.2f} s")
+        return f"at t = {self.t_s:.2f} s {self.detail}"
+
+
+class JointPeak(NamedTuple):
+    """A joint's largest ratio to its limit over the samples: name, ratio, when (s) and the value (rad/s, N m)."""
+
+    joint: str
+    ratio: float
+    t_s: float
+    value: float
+
+
+@dataclass(frozen=True)
+class CarriedCheck:
+    """What the check found. Post-contact samples t_s (n,), s: q_rad, qd_rad_s, qdd_rad_s2, tau_nm (n, 12) (fewer
+    rows if a palm could not follow the box); their ratios to the limits speed_ratio, torque_ratio (n, 12); the
+    smallest distances of the checked pairs without the box and of the robot (less its palms) to the box over
+    every sample, riding included (m, inf: none within the checker's margins); the violations (first first);
+    the check's wall time (s)."""
+
+    t_s: Array
+    q_rad: Array
+    qd_rad_s: Array
+    qdd_rad_s2: Array
+    tau_nm: Array
+    speed_ratio: Array
+    torque_ratio: Array
+    min_clearance_m: float
+    min_object_clearance_m: float
+    violations: list[Violation] = field(default_factory=list)
+    wall_s: float = 0.0
+
+    @property
+    def feasible(self) -> bool:
+        return not self.violations
+
+    def peak(self, kind: Literal["speed", "torque"], arm: str) -> JointPeak | None:
+        """The arm's joint closest to (or furthest beyond) its speed or effort limit."""
+        ratio = (self.speed_ratio if kind == "speed" else self.torque_ratio)[:, _arm_slice(arm)]
+        if not ratio.size:
+            return None
+        k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+        value = (self.qd_rad_s if kind == "speed" else self.tau_nm)[k, _arm_slice(arm)][j]
+        return JointPeak(arm_joint_names(arm)[j], float(ratio[k, j]), float(self.t_s[k]), float(value))
+
+    def summary(self) -> dict[str, Any]:
+        """The margins for the simulation log's summary (JSON: None for a distance beyond the checker's range)."""
+        def peaks(kind: Literal["speed", "torque"]) -> dict[str, Any]:
+            return {a: (p._asdict() if (p := self.peak(kind, a)) is not None else None) for a in ARMS}
+
+        def dist(d: float) -> float | None:
+            return d if np.isfinite(d) else None
+        return {"feasible": self.feasible, "samples": int(self.t_s.size), "step_s": CHECK_STEP_S,
+                "peak_torque_ratio": peaks("torque"), "peak_speed_ratio": peaks("speed"),
+                "min_clearance_m": dist(self.min_clearance_m),
+                "min_object_clearance_m": dist(self.min_object_clearance_m),
+                "violations": [v.describe() for v in self.violations], "wall_s": self.wall_s}
+
+
+def _cross(a: Array, b: Array) -> Array:
+    """a x b of two 3-vectors (np.cross costs 20 us a call; the check makes about 600)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _arm_slice(arm: str) -> slice:
+    return slice(0, 6) if arm == "left" else slice(6, 12)
+
+
+class _BoxMotion(NamedTuple):
+    """The desired box's velocity, angular velocity, acceleration and angular acceleration (n, 3) each, W."""
+
+    v: Array
+    w: Array
+    a: Array
+    alpha: Array
+
+
+def _box_motion(traj: ObjectTrajectory, rows: Array) -> _BoxMotion:
+    """The box's world twist and its rate at the trajectory's rows (Z-Y-X Euler rates through E(rpy))."""
+    rpy, rd, rdd = traj.x[rows, 3:6], traj.xdot[rows, 3:6], traj.xddot[rows, 3:6]
+    E, Ed = euler_rate_matrix(rpy), euler_rate_matrix_dot(rpy, rd)
+    w = np.einsum("nij,nj->ni", E, rd)
+    alpha = np.einsum("nij,nj->ni", E, rdd) + np.einsum("nij,nj->ni", Ed, rd)
+    return _BoxMotion(traj.xdot[rows, :3], w, traj.xddot[rows, :3], alpha)
+
+
+def _model_with_gravity(arm_model: DualArm, gravity_m_s2: Array) -> pin.Model:
+    model = pin.Model(arm_model.model)
+    model.gravity = pin.Motion(np.asarray(gravity_m_s2, dtype=float), np.zeros(3))
+    return model
+
+
+def joint_dynamics(model: pin.Model, arm_model: DualArm, q_rad: Array, T_W_O: pin.SE3, T_O_palm: dict[str, pin.SE3],
+                   v: Array, w: Array, a: Array, alpha: Array, wrench_O: dict[str, Array]
+                   ) -> tuple[Array, Array, Array]:
+    """(qd (12,) rad/s, qdd (12,) rad/s^2, tau (12,) N m) of both arms holding the box at T_W_O with their palms
+    at T_O_palm (the posture q_rad (12,) puts them there) while it moves with (v, w) and (a, alpha) (W, at its
+    centroid) and each palm applies wrench_O[arm] = [f (N); m (N m)] to it, about the palm origin, in O (see the
+    module docstring for the formulas and the sign). model: arm_model's, with the gravity to use."""
+    data = model.createData()
+    qd, qdd, J = np.zeros(12), np.zeros(12), {}
+    r = {arm: T_W_O.rotation @ T_O_palm[arm].translation for arm in ARMS}
+    for arm in ARMS:
+        sl = arm_model.q_slice[arm]
+        J[arm] = palm_jacobian(arm_model, data, q_rad, arm, "local_world_aligned")
+        qd[sl] = np.linalg.solve(J[arm], np.r_[v + _cross(w, r[arm]), w])
+    pin.forwardKinematics(model, data, q_rad, qd, np.zeros(12))
+    for arm in ARMS:
+        sl, ra = arm_model.q_slice[arm], r[arm]
+        bias = pin.getFrameClassicalAcceleration(model, data, arm_model.palm_frame[arm], pin.LOCAL_WORLD_ALIGNED)
+        wanted = np.r_[a + _cross(alpha, ra) + _cross(w, _cross(w, ra)), alpha]
+        qdd[sl] = np.linalg.solve(J[arm], wanted - bias.vector)
+    tau = pin.rnea(model, data, q_rad, qd, qdd).copy()
+    R = T_W_O.rotation
+    for arm in ARMS:
+        f = wrench_O[arm]
+        tau[arm_model.q_slice[arm]] += J[arm].T @ np.r_[R @ f[:3], R @ f[3:]]
+    return qd, qdd, tau
+
+
+def _limit_violations(kind: Literal["speed", "torque"], ratio: Array, values: Array, limits: Array, t_s: Array
+                      ) -> list[Violation]:
+    """One Violation per joint whose ratio exceeds 1 at some sample."""
+    out = []
+    for j in np.flatnonzero((ratio > 1.0).any(axis=0)):
+        first, worst = int(np.argmax(ratio[:, j] > 1.0)), int(np.argmax(ratio[:, j]))
+        arm = ARMS[j // 6]
+        out.append(Violation(kind, arm, arm_joint_names(arm)[j % 6], float(t_s[first]), float(t_s[worst]),
+                             float(abs(values[worst, j])), float(limits[j]), float(ratio[worst, j])))
+    return out
+
+
+def _reach_violation(s: Scenario, arm: str, q_rad: Array, error: float, t_s: float) -> Violation:
+    """Why a palm cannot follow the box: a joint at its position limit (named), else out of reach."""
+    from capturecli.closedloop.carried_path import IK_TOLERANCE
+
+    q = q_rad[_arm_slice(arm)]
+    lo, hi = np.asarray(s.robot.limits.position_min_rad), np.asarray(s.robot.limits.position_max_rad)
+    at = np.flatnonzero((q <= lo + AT_LIMIT_RAD) | (q >= hi - AT_LIMIT_RAD))
+    if at.size:
+        j = int(at[0])
+        name = arm_joint_names(arm)[j]
+        side = "lower" if q[j] <= lo[j] + AT_LIMIT_RAD else "upper"
+        return Violation("position", arm, name, t_s, t_s, error, IK_TOLERANCE, error / IK_TOLERANCE,
+                         f"the {arm} palm cannot follow the box: joint {name} stops at its {side} position limit "
+                         f"{q[j]:.3f} rad (palm pose error {error:.2g} in m and rad)")
+    return Violation("reach", arm, "", t_s, t_s, error, IK_TOLERANCE, error / IK_TOLERANCE,
+                     f"the {arm} palm cannot follow the box within its reach (palm pose error {error:.2g} in m "
+                     "and rad)")
+
+
+def _clearance_violation(checker: SceneChecker, q: Array, t: float, d_free: float, d_object: float,
+                         held: tuple[str, ...]) -> Violation | None:
+    """A pair closer than CARRY_CLEARANCE_M at (q, t), named, or None."""
+    if min(d_free, d_object) >= CARRY_CLEARANCE_M:
+        return None
+    hits = [c for c in checker.contacts(q, t) if c.distance_m < CARRY_CLEARANCE_M
+            and not ({c.geom_a, c.geom_b} & set(held) and "object" in (c.geom_a, c.geom_b))]
+    if not hits:
+        return None
+    c = hits[0]
+    arm = next((a for a in ARMS if c.geom_a.startswith(a)), "")
+    d = c.distance_m
+    gap = f"{d * 1e3:.1f} mm apart" if d >= 0 else f"{-d * 1e3:.1f} mm deep"
+    return Violation("clearance", arm, "", t, t, d, CARRY_CLEARANCE_M, CARRY_CLEARANCE_M / max(d, 1e-9),
+                     f"{c.geom_a} and {c.geom_b} are {gap} (the carried path keeps {CARRY_CLEARANCE_M * 1e3:g} mm)")
+
+
+def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: Array, T_O_pre: dict[str, pin.SE3],
+                             traj: ObjectTrajectory, checker: SceneChecker | None = None) -> CarriedCheck:
+    """Follow the nominal carried box from the pre-contact posture q_precontact_rad (12,) with the grasp T_O_pre
+    (each palm's pre-contact placement in O) and judge the arms' limits along it (module docstring). Without a
+    checker, one is built for the scenario (about 70 ms)."""
+    from capturecli.precontact.collision import SceneChecker
+
+    wall0 = time.perf_counter()
+    t_c = s.phases.contact_end_s
+    path = carried_box_path(s, traj, lambda t: object_pose_riding(s, t), post_step_s=CHECK_STEP_S)
+    n_ride = sum(1 for t, _ in path if t <= t_c + 1e-9)
+    rows = post_rows(traj, CHECK_STEP_S)
+    if len(path) - n_ride + 1 != rows.size:  # pragma: no cover - carried_box_path's layout
+        raise RuntimeError("the carried path's post-contact samples are not the trajectory's rows")
+    contact = contact_placements(s, T_O_pre)
+    held = tuple(f"{a}_palm_plate" for a in ARMS)
+    times = np.array([t for t, _ in path])
+    poses = [T for _, T in path]
+
+    def object_poses(t: Array) -> Poses:
+        k = np.clip(np.searchsorted(times, np.asarray(t) - 1e-9), 0, times.size - 1)
+        return Poses(np.array([poses[i].translation for i in k]), np.array([poses[i].rotation for i in k]))
+
+    checker = checker or SceneChecker(s)
+    checker.predict_bodies(object_poses, lambda t: platform_pose(s, t), instants_s=times)
+    g = np.array([0.0, 0.0, -s.postcontact.gravity_m_s2]) if s.postcontact.gravity else np.zeros(3)
+    model = _model_with_gravity(arm_model, g)
+    box = _box_motion(traj, rows)
+    n = rows.size
+    out = {k: np.full((n, 12), np.nan) for k in ("q", "qd", "qdd", "tau")}
+    violations: list[Violation] = []
+    d_free_min = d_object_min = float("inf")
+    q = np.asarray(q_precontact_rad, dtype=float).copy()
+    done = 0
+    for i, (t, T_W_O) in enumerate(path):
+        step = palms_on_box(s, arm_model, q, T_W_O, contact)
+        if step.arm:
+            violations.append(_reach_violation(s, step.arm, step.q_rad, step.error, t))
+            break
+        q = step.q_rad
+        d_free, d_object = checker.closest_holding_m(q, t, held)
+        d_free_min, d_object_min = min(d_free_min, d_free), min(d_object_min, d_object)
+        hit = _clearance_violation(checker, q, t, d_free, d_object, held)
+        if hit is not None and not any(v.kind == "clearance" for v in violations):
+            violations.append(hit)
+        k = i - (n_ride - 1)
+        if k < 0:
+            continue
+        r = int(rows[k])
+        wrench = {a: getattr(traj, f"wrench_{a}_object")[r] for a in ARMS}
+        qd, qdd, tau = joint_dynamics(model, arm_model, q, T_W_O, contact, box.v[k], box.w[k], box.a[k],
+                                      box.alpha[k], wrench)
+        out["q"][k], out["qd"][k], out["qdd"][k], out["tau"][k] = q, qd, qdd, tau
+        done = k + 1
+    t_s = traj.t_s[rows[:done]]
+    qd_all, tau_all = out["qd"][:done], out["tau"][:done]
+    v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2)
+    tau_max = np.tile(s.robot.limits.effort_max_nm, 2)
+    speed_ratio, torque_ratio = np.abs(qd_all) / v_max, np.abs(tau_all) / tau_max
+    violations += _limit_violations("speed", speed_ratio, qd_all, v_max, t_s)
+    violations += _limit_violations("torque", torque_ratio, tau_all, tau_max, t_s)
+    violations.sort(key=lambda v: (v.t_first_s, -v.ratio))
+    return CarriedCheck(t_s, out["q"][:done], qd_all, out["qdd"][:done], tau_all, speed_ratio, torque_ratio,
+                        d_free_min, d_object_min, violations, time.perf_counter() - wall0)
+
+
+def infeasible_message(check: CarriedCheck) -> str:
+    """The refusal's paragraph: the first violation, and how many more there are."""
+    first, more = check.violations[0], check.violations[1:]
+    tail = ""
+    if more:
+        tail = " Also: " + "; ".join(v.describe() for v in more[:3]) + ("; ..." if len(more) > 3 else "") + "."
+    return (f"the arms cannot carry the box along the post-contact trajectory: {first.describe()}.{tail} "
+            "Checked before the simulation on the nominal motion (both palms following the planned box by IK, "
+            "joint torques by inverse dynamics with the planned palm wrenches); lighten the load, slow the "
+            "post-contact motion (a longer phases.postcontact_duration_s or a nearer goal) or move the capture.")
