@@ -3,8 +3,9 @@
 Both palms follow the nominal box (closedloop/carried_path.py: riding the platform from the end of pre-contact
 to the end of contact, then the optimised trajectory re-anchored there) at their contact placements, by small
 IK steps from the plan's final posture (the branch the controller stays on), every CHECK_STEP_S of
-post-contact. At each post-contact sample, with J the palm's 6x6 Jacobian (its origin's velocity and its
-angular velocity, world axes; the palm origin is the contact point):
+post-contact (at least MIN_POST_SAMPLES intervals over a shorter phase). At each post-contact sample, with J
+the palm's 6x6 Jacobian (its origin's velocity and its angular velocity, world axes; the palm origin is the
+contact point):
 
 - joint speeds qd = J^-1 [v + w x r; w], the box's twist (v, w) carried to the palm origin (r from the box
   centroid, W); accelerations qdd = J^-1 ([a + alpha x r + w x (w x r); alpha] - Jdot qd), classical;
@@ -42,7 +43,7 @@ from capturecli.closedloop.carried_path import (
     post_rows,
 )
 from capturecli.robot.mjcf import ARMS
-from capturecli.robot.model import DualArm, arm_joint_names, palm_jacobian
+from capturecli.robot.model import DualArm, arm_joint_names
 from capturecli.scenario.env import object_pose_riding, platform_pose
 from capturecli.scenario.motion import Poses
 from capturecli.spatial import Array, euler_rate_matrix, euler_rate_matrix_dot
@@ -53,6 +54,7 @@ if TYPE_CHECKING:
     from capturecli.scenario import Scenario
 
 CHECK_STEP_S = 0.05  # post-contact samples (V-A: 101 over 5 s; the optimised wrenches change over ~0.5 s)
+MIN_POST_SAMPLES = 100  # at least this many intervals over a short post-contact phase (0.25 s: 2.5 ms apart)
 AT_LIMIT_RAD = 1e-6  # a joint this close to a position limit is at it
 ViolationKind = Literal["reach", "position", "speed", "torque", "clearance"]
 
@@ -132,7 +134,7 @@ class CarriedCheck:
 
         def dist(d: float) -> float | None:
             return d if np.isfinite(d) else None
-        return {"feasible": self.feasible, "samples": int(self.t_s.size), "step_s": CHECK_STEP_S,
+        return {"feasible": self.feasible, "samples": int(self.t_s.size),
                 "peak_torque_ratio": peaks("torque"), "peak_speed_ratio": peaks("speed"),
                 "min_clearance_m": dist(self.min_clearance_m),
                 "min_object_clearance_m": dist(self.min_object_clearance_m),
@@ -148,8 +150,9 @@ def _arm_slice(arm: str) -> slice:
     return slice(0, 6) if arm == "left" else slice(6, 12)
 
 
-class _BoxMotion(NamedTuple):
-    """The desired box's velocity, angular velocity, acceleration and angular acceleration (n, 3) each, W."""
+class BoxMotion(NamedTuple):
+    """The box's velocity v (m/s), angular velocity w (rad/s), acceleration a (m/s^2) and angular acceleration
+    alpha (rad/s^2) at its centroid, world axes: (3,) each at one instant, (n, 3) at n."""
 
     v: Array
     w: Array
@@ -157,47 +160,59 @@ class _BoxMotion(NamedTuple):
     alpha: Array
 
 
-def _box_motion(traj: ObjectTrajectory, rows: Array) -> _BoxMotion:
-    """The box's world twist and its rate at the trajectory's rows (Z-Y-X Euler rates through E(rpy))."""
+def box_motion(traj: ObjectTrajectory, rows: Array) -> BoxMotion:
+    """The desired box's motion at the trajectory's rows (Z-Y-X Euler rates through E(rpy) and its rate)."""
     rpy, rd, rdd = traj.x[rows, 3:6], traj.xdot[rows, 3:6], traj.xddot[rows, 3:6]
     E, Ed = euler_rate_matrix(rpy), euler_rate_matrix_dot(rpy, rd)
     w = np.einsum("nij,nj->ni", E, rd)
     alpha = np.einsum("nij,nj->ni", E, rdd) + np.einsum("nij,nj->ni", Ed, rd)
-    return _BoxMotion(traj.xdot[rows, :3], w, traj.xddot[rows, :3], alpha)
+    return BoxMotion(traj.xdot[rows, :3], w, traj.xddot[rows, :3], alpha)
 
 
-def _model_with_gravity(arm_model: DualArm, gravity_m_s2: Array) -> pin.Model:
-    model = pin.Model(arm_model.model)
-    model.gravity = pin.Motion(np.asarray(gravity_m_s2, dtype=float), np.zeros(3))
-    return model
+class JointMotion(NamedTuple):
+    """Both arms' joint speeds qd (12,) rad/s, accelerations qdd (12,) rad/s^2 and torques tau (12,) N m."""
+
+    qd: Array
+    qdd: Array
+    tau: Array
 
 
-def joint_dynamics(model: pin.Model, arm_model: DualArm, q_rad: Array, T_W_O: pin.SE3, T_O_palm: dict[str, pin.SE3],
-                   v: Array, w: Array, a: Array, alpha: Array, wrench_O: dict[str, Array]
-                   ) -> tuple[Array, Array, Array]:
-    """(qd (12,) rad/s, qdd (12,) rad/s^2, tau (12,) N m) of both arms holding the box at T_W_O with their palms
-    at T_O_palm (the posture q_rad (12,) puts them there) while it moves with (v, w) and (a, alpha) (W, at its
-    centroid) and each palm applies wrench_O[arm] = [f (N); m (N m)] to it, about the palm origin, in O (see the
-    module docstring for the formulas and the sign). model: arm_model's, with the gravity to use."""
-    data = model.createData()
-    qd, qdd, J = np.zeros(12), np.zeros(12), {}
-    r = {arm: T_W_O.rotation @ T_O_palm[arm].translation for arm in ARMS}
-    for arm in ARMS:
-        sl = arm_model.q_slice[arm]
-        J[arm] = palm_jacobian(arm_model, data, q_rad, arm, "local_world_aligned")
-        qd[sl] = np.linalg.solve(J[arm], np.r_[v + _cross(w, r[arm]), w])
-    pin.forwardKinematics(model, data, q_rad, qd, np.zeros(12))
-    for arm in ARMS:
-        sl, ra = arm_model.q_slice[arm], r[arm]
-        bias = pin.getFrameClassicalAcceleration(model, data, arm_model.palm_frame[arm], pin.LOCAL_WORLD_ALIGNED)
-        wanted = np.r_[a + _cross(alpha, ra) + _cross(w, _cross(w, ra)), alpha]
-        qdd[sl] = np.linalg.solve(J[arm], wanted - bias.vector)
-    tau = pin.rnea(model, data, q_rad, qd, qdd).copy()
-    R = T_W_O.rotation
-    for arm in ARMS:
-        f = wrench_O[arm]
-        tau[arm_model.q_slice[arm]] += J[arm].T @ np.r_[R @ f[:3], R @ f[3:]]
-    return qd, qdd, tau
+class ArmDynamics:
+    """Both arms carrying the box: pinocchio's model of the arms (arm_model's) with the given gravity (m/s^2, W)."""
+
+    def __init__(self, arm_model: DualArm, gravity_m_s2: Array) -> None:
+        self.arm_model = arm_model
+        self.model = pin.Model(arm_model.model)
+        self.model.gravity = pin.Motion(np.asarray(gravity_m_s2, dtype=float), np.zeros(3))
+        self.data = self.model.createData()
+
+    def holding(self, q_rad: Array, T_W_O: pin.SE3, T_O_palm: dict[str, pin.SE3], box: BoxMotion,
+                wrench_O: dict[str, Array]) -> JointMotion:
+        """The joints of both arms holding the box at T_W_O with their palms at T_O_palm (the posture q_rad (12,)
+        puts them there) while it moves with `box` (one instant) and each palm applies wrench_O[arm] = [f (N);
+        m (N m)] to it, about the palm origin, in O (the module docstring has the formulas and the sign)."""
+        am, model, data = self.arm_model, self.model, self.data
+        v, w, a, alpha = box
+        qd, qdd = np.zeros(12), np.zeros(12)
+        r = {arm: T_W_O.rotation @ T_O_palm[arm].translation for arm in ARMS}
+        pin.computeJointJacobians(model, data, q_rad)
+        pin.updateFramePlacements(model, data)
+        J = {arm: pin.getFrameJacobian(model, data, am.palm_frame[arm], pin.LOCAL_WORLD_ALIGNED)[:, am.q_slice[arm]]
+             for arm in ARMS}
+        for arm in ARMS:
+            qd[am.q_slice[arm]] = np.linalg.solve(J[arm], np.r_[v + _cross(w, r[arm]), w])
+        pin.forwardKinematics(model, data, q_rad, qd, np.zeros(12))
+        for arm in ARMS:
+            ra = r[arm]
+            bias = pin.getFrameClassicalAcceleration(model, data, am.palm_frame[arm], pin.LOCAL_WORLD_ALIGNED)
+            wanted = np.r_[a + _cross(alpha, ra) + _cross(w, _cross(w, ra)), alpha]
+            qdd[am.q_slice[arm]] = np.linalg.solve(J[arm], wanted - bias.vector)
+        tau = pin.rnea(model, data, q_rad, qd, qdd).copy()
+        R = T_W_O.rotation
+        for arm in ARMS:
+            f = wrench_O[arm]
+            tau[am.q_slice[arm]] += J[arm].T @ np.r_[R @ f[:3], R @ f[3:]]
+        return JointMotion(qd, qdd, tau)
 
 
 def _limit_violations(kind: Literal["speed", "torque"], ratio: Array, values: Array, limits: Array, t_s: Array
@@ -231,11 +246,8 @@ def _reach_violation(s: Scenario, arm: str, q_rad: Array, error: float, t_s: flo
                      "and rad)")
 
 
-def _clearance_violation(checker: SceneChecker, q: Array, t: float, d_free: float, d_object: float,
-                         held: tuple[str, ...]) -> Violation | None:
-    """A pair closer than CARRY_CLEARANCE_M at (q, t), named, or None."""
-    if min(d_free, d_object) >= CARRY_CLEARANCE_M:
-        return None
+def _clearance_violation(checker: SceneChecker, q: Array, t: float, held: tuple[str, ...]) -> Violation | None:
+    """The pair closest under CARRY_CLEARANCE_M at (q, t), named, or None."""
     hits = [c for c in checker.contacts(q, t) if c.distance_m < CARRY_CLEARANCE_M
             and not ({c.geom_a, c.geom_b} & set(held) and "object" in (c.geom_a, c.geom_b))]
     if not hits:
@@ -248,6 +260,12 @@ def _clearance_violation(checker: SceneChecker, q: Array, t: float, d_free: floa
                      f"{c.geom_a} and {c.geom_b} are {gap} (the carried path keeps {CARRY_CLEARANCE_M * 1e3:g} mm)")
 
 
+def post_step_s(traj: ObjectTrajectory) -> float:
+    """The post-contact samples' spacing (s): CHECK_STEP_S, or less on a phase shorter than MIN_POST_SAMPLES of
+    them."""
+    return min(CHECK_STEP_S, float(traj.t_s[-1] - traj.t_s[0]) / MIN_POST_SAMPLES)
+
+
 def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: Array, T_O_pre: dict[str, pin.SE3],
                              traj: ObjectTrajectory, checker: SceneChecker | None = None) -> CarriedCheck:
     """Follow the nominal carried box from the pre-contact posture q_precontact_rad (12,) with the grasp T_O_pre
@@ -257,9 +275,10 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
 
     wall0 = time.perf_counter()
     t_c = s.phases.contact_end_s
-    path = carried_box_path(s, traj, lambda t: object_pose_riding(s, t), post_step_s=CHECK_STEP_S)
+    step_s = post_step_s(traj)
+    path = carried_box_path(s, traj, lambda t: object_pose_riding(s, t), post_step_s=step_s)
     n_ride = sum(1 for t, _ in path if t <= t_c + 1e-9)
-    rows = post_rows(traj, CHECK_STEP_S)
+    rows = post_rows(traj, step_s)
     if len(path) - n_ride + 1 != rows.size:  # pragma: no cover - carried_box_path's layout
         raise RuntimeError("the carried path's post-contact samples are not the trajectory's rows")
     contact = contact_placements(s, T_O_pre)
@@ -272,36 +291,39 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
         return Poses(np.array([poses[i].translation for i in k]), np.array([poses[i].rotation for i in k]))
 
     checker = checker or SceneChecker(s)
-    checker.predict_bodies(object_poses, lambda t: platform_pose(s, t), instants_s=times)
+    checker.predict_bodies(object_poses, lambda t: platform_pose(s, t))
     g = np.array([0.0, 0.0, -s.postcontact.gravity_m_s2]) if s.postcontact.gravity else np.zeros(3)
-    model = _model_with_gravity(arm_model, g)
-    box = _box_motion(traj, rows)
+    dyn = ArmDynamics(arm_model, g)
+    box = box_motion(traj, rows)
     n = rows.size
     out = {k: np.full((n, 12), np.nan) for k in ("q", "qd", "qdd", "tau")}
     violations: list[Violation] = []
-    d_free_min = d_object_min = float("inf")
     q = np.asarray(q_precontact_rad, dtype=float).copy()
+    q_path = np.full((len(path), 12), np.nan)
     done = 0
     for i, (t, T_W_O) in enumerate(path):
         step = palms_on_box(s, arm_model, q, T_W_O, contact)
         if step.arm:
             violations.append(_reach_violation(s, step.arm, step.q_rad, step.error, t))
             break
-        q = step.q_rad
-        d_free, d_object = checker.closest_holding_m(q, t, held)
-        d_free_min, d_object_min = min(d_free_min, d_free), min(d_object_min, d_object)
-        hit = _clearance_violation(checker, q, t, d_free, d_object, held)
-        if hit is not None and not any(v.kind == "clearance" for v in violations):
-            violations.append(hit)
+        q = q_path[i] = step.q_rad
         k = i - (n_ride - 1)
         if k < 0:
             continue
         r = int(rows[k])
         wrench = {a: getattr(traj, f"wrench_{a}_object")[r] for a in ARMS}
-        qd, qdd, tau = joint_dynamics(model, arm_model, q, T_W_O, contact, box.v[k], box.w[k], box.a[k],
-                                      box.alpha[k], wrench)
-        out["q"][k], out["qd"][k], out["qdd"][k], out["tau"][k] = q, qd, qdd, tau
+        jm = dyn.holding(q, T_W_O, contact, BoxMotion(*(x[k] for x in box)), wrench)
+        out["q"][k], out["qd"][k], out["qdd"][k], out["tau"][k] = q, jm.qd, jm.qdd, jm.tau
         done = k + 1
+    followed = int(np.isfinite(q_path[:, 0]).sum())
+    dist = checker.closest_holding_m(q_path[:followed], times[:followed], held) if followed else np.full((1, 2), np.inf)
+    close = np.flatnonzero(dist.min(axis=1) < CARRY_CLEARANCE_M)
+    if close.size:
+        i = int(close[0])
+        hit = _clearance_violation(checker, q_path[i], float(times[i]), held)
+        if hit is not None:
+            violations.append(hit)
+    d_free_min, d_object_min = (float(x) for x in dist.min(axis=0))
     t_s = traj.t_s[rows[:done]]
     qd_all, tau_all = out["qd"][:done], out["tau"][:done]
     v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2)

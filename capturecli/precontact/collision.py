@@ -158,18 +158,12 @@ class SceneChecker:
         self.data.qpos[:] = self._qpos0
         self.data.mocap_quat[:] = self._mocap_quat
 
-    def predict_bodies(self, object_poses: Callable[[Array], Poses], platform_poses: Callable[[Array], Poses],
-                       *, instants_s: Array | None = None) -> None:
+    def predict_bodies(self, object_poses: Callable[[Array], Poses], platform_poses: Callable[[Array], Poses]
+                       ) -> None:
         """Check against another prediction of the object and the platform from now on (a closed-loop run's
-        estimate, closedloop/retarget.py) instead of the scenario's env(t). instants_s: the single instants
-        (s) that will be checked, converted at once (one call per instant converted 0.25 ms of rotations)."""
+        estimate, closedloop/retarget.py) instead of the scenario's env(t)."""
         self._predicted = (object_poses, platform_poses)
         self._predicted_cache: dict[bytes, tuple[tuple[Array, Array], ...]] = {}
-        if instants_s is not None and len(instants_s) <= PREDICTION_CACHE:
-            t = np.asarray(instants_s, dtype=float)
-            both = [(p_b, quat_wxyz_from_rotation(R_b)) for p_b, R_b in (f(t) for f in self._predicted)]
-            for i in range(t.size):
-                self._predicted_cache[t[i:i + 1].tobytes()] = tuple((p_b[i:i + 1], q_b[i:i + 1]) for p_b, q_b in both)
 
     # ------------------------------------------------------------------ scene at many instants
     def _stack(self, q: Array, t: Array) -> tuple[Array, Array, Array | None]:
@@ -427,20 +421,26 @@ class SceneChecker:
         keep = (d.contact.geom[:n] != self._object_geom).all(axis=1)
         return float(d.contact.dist[:n][keep].min()) if keep.any() else float("inf")
 
-    def closest_holding_m(self, q: Array, t: float, held_geoms: tuple[str, ...]) -> tuple[float, float]:
-        """At (q, t): the smallest distance (m) among the checked pairs without the object, and the smallest
-        between the object and a robot geom other than held_geoms (the palms that hold it); inf where no pair is
-        reported within its margin (the carried-trajectory check, contact/arm_feasibility.py)."""
-        d = self._pass_one(q, float(t))
-        n = d.ncon
-        if not n:
-            return float("inf"), float("inf")
-        geom, dist = d.contact.geom[:n], d.contact.dist[:n]
-        on_object = (geom == self._object_geom).any(axis=1)
-        held = np.isin(geom, [self.model.geom(g).id for g in held_geoms]).any(axis=1)
-        free, touching = dist[~on_object], dist[on_object & ~held]
-        return (float(free.min()) if free.size else float("inf"),
-                float(touching.min()) if touching.size else float("inf"))
+    def closest_holding_m(self, q: Array, t: Array, held_geoms: tuple[str, ...]) -> Array:
+        """At states q (n, 12) rad, t (n,) s: (n, 2) m, the smallest distance among the checked pairs without the
+        object, and the smallest between the object and a robot geom other than held_geoms (the palms that hold
+        it); inf where no pair is reported within its margin (the carried-trajectory check,
+        contact/arm_feasibility.py). The states are stacked at once (one pass per state)."""
+        held = np.array([self.model.geom(g).id for g in held_geoms], dtype=int)
+        out = np.full((np.atleast_1d(t).shape[0], 2), np.inf)
+        d = self.data
+        for i in self._passes(q, t):
+            n = d.ncon
+            if not n:
+                continue
+            geom, dist = d.contact.geom[:n], d.contact.dist[:n]
+            on_object = (geom == self._object_geom).any(axis=1)
+            touching = on_object & ~np.isin(geom, held).any(axis=1)
+            if (~on_object).any():
+                out[i, 0] = dist[~on_object].min()
+            if touching.any():
+                out[i, 1] = dist[touching].min()
+        return out
 
     def contacts(self, q: Array, t: float) -> list[Contact]:
         """The checked pairs closer than a valid state keeps at (q, t), closest first (for messages)."""

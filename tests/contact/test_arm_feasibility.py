@@ -4,6 +4,7 @@ load beyond the arms (exit 3, the joint named) through the CLI."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import mujoco
@@ -16,7 +17,7 @@ from capturecli.artifacts import POSTCONTACT_TRAJECTORY, PRECONTACT_PLAN, Artifa
 from capturecli.artifacts.postcontact_trajectory import write_trajectory_channels
 from capturecli.artifacts.precontact_plan import write_plan_channels
 from capturecli.closedloop.carried_path import contact_placements, palms_on_box
-from capturecli.contact.arm_feasibility import _model_with_gravity, check_carried_trajectory, joint_dynamics
+from capturecli.contact.arm_feasibility import ArmDynamics, BoxMotion, check_carried_trajectory
 from capturecli.contact.references import grasp_from_posture
 from capturecli.robot import ur5
 from capturecli.robot.mjcf import ARMS, dual_arm_mjcf
@@ -66,11 +67,10 @@ def test_torques_are_mujocos_inverse_dynamics_with_the_palm_wrenches(default_sce
     s, (q, T_W_O, contact) = default_scenario, holding
     arm_model = load_dual_arm(s.robot)
     g = np.array([0.0, 0.0, -9.81 if gravity else 0.0])
-    model = _model_with_gravity(arm_model, g)
     rng = np.random.default_rng(11)
     v, w, a, alpha = (rng.uniform(-0.3, 0.3, 3) for _ in range(4))
     wrench = {arm: np.r_[rng.uniform(-80, 80, 3), rng.uniform(-3, 3, 3)] for arm in ARMS}
-    qd, qdd, tau = joint_dynamics(model, arm_model, q, T_W_O, contact, v, w, a, alpha, wrench)
+    qd, qdd, tau = ArmDynamics(arm_model, g).holding(q, T_W_O, contact, BoxMotion(v, w, a, alpha), wrench)
 
     m, d = _mujoco(s, gravity)
     d.qpos[:], d.qvel[:], d.qacc[:] = q, qd, qdd
@@ -98,11 +98,10 @@ def test_a_force_at_rest_is_the_lever_arm_closed_form(default_scenario, holding)
     axis . ((p_palm - p_axis) x f + n), with each joint's axis and anchor from MuJoCo's kinematics."""
     s, (q, T_W_O, contact) = default_scenario, holding
     arm_model = load_dual_arm(s.robot)
-    model = _model_with_gravity(arm_model, np.zeros(3))
     f_O, n_O = np.array([10.0, -40.0, 25.0]), np.array([0.0, 0.0, 1.5])
     zero = np.zeros(3)
-    _, _, tau = joint_dynamics(model, arm_model, q, T_W_O, contact, zero, zero, zero, zero,
-                               {"left": np.r_[f_O, n_O], "right": np.zeros(6)})
+    tau = ArmDynamics(arm_model, zero).holding(q, T_W_O, contact, BoxMotion(zero, zero, zero, zero),
+                                               {"left": np.r_[f_O, n_O], "right": np.zeros(6)}).tau
     m, d = _mujoco(s, gravity=False)
     d.qpos[:] = q
     mujoco.mj_kinematics(m, d)
@@ -152,17 +151,23 @@ def _write_inputs(s_path: Path, out: Path) -> tuple[Path, Path]:
     return pre, post
 
 
-def test_a_load_beyond_the_arms_is_refused_with_exit_3_naming_the_joint(tmp_path: Path) -> None:
-    """The V-A lift with a 60 kg box (the arms' shoulders hold 150 N m): refused before anything is simulated."""
+@pytest.mark.parametrize(("change", "limit", "joint"), [
+    ({"object": {"mass_kg": 60.0}}, "effort limit", "shoulder_lift"),  # the shoulders hold 150 N m
+    ({"object": {"mass_kg": 0.5}, "phases": {"postcontact_end_s": 15.25}}, "speed limit", "wrist_1"),  # 0.25 s
+], ids=["60 kg", "carried in 0.25 s"])
+def test_a_carry_beyond_the_arms_is_refused_with_exit_3_naming_the_joint(tmp_path: Path, change, limit, joint) -> None:
+    """The V-A lift with a 60 kg box (torque), or a 0.5 kg box lifted in 0.25 s instead of 5 s (joint speed, within
+    the torques): refused before anything is simulated, the joint named."""
     data = yaml.safe_load(DEFAULT_SCENARIO.read_text())
-    data["object"]["mass_kg"] = 60.0
-    heavy = tmp_path / "heavy.yaml"
-    heavy.write_text(yaml.safe_dump(data, sort_keys=False))
-    pre, post = _write_inputs(heavy, tmp_path)
+    for section, values in change.items():
+        data[section].update(values)
+    variant = tmp_path / "variant.yaml"
+    variant.write_text(yaml.safe_dump(data, sort_keys=False))
+    pre, post = _write_inputs(variant, tmp_path)
     out = tmp_path / "sim.mcap"
-    p = run_cli("simulate-contact", str(heavy), "--pre", str(pre), "--post", str(post), "-o", str(out))
+    p = run_cli("simulate-contact", str(variant), "--pre", str(pre), "--post", str(post), "-o", str(out))
     assert p.returncode == 3, p.stderr
-    joints = [f"{a}_{j}" for a in ARMS for j in ur5.JOINT_NAMES]
-    assert "cannot carry the box" in p.stderr and "effort limit" in p.stderr
-    assert any(f"joint {j} " in p.stderr for j in joints), p.stderr
+    first = p.stderr.split("Also:")[0]
+    assert "cannot carry the box" in first and limit in first, p.stderr
+    assert re.search(rf"joint (left|right)_{joint} needs more than", first), p.stderr
     assert "Traceback" not in p.stderr and not out.exists()
