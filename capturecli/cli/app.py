@@ -19,7 +19,8 @@ EXIT_CODES_HELP = (
     "Exit codes: 0 ok; 1 the computation failed (no path, simulation failure, failed sweep cases, internal "
     "error); 2 bad input (a scenario, sweep or artifact file is malformed, damaged or does not fit, a bad option "
     "or output path, an output folder locked by another run); 3 infeasible (the problem as posed has no "
-    "solution); 4 no space left on the device; 130 interrupted (Ctrl-C, SIGINT); 143 stopped (SIGTERM)."
+    "solution, or the arms cannot carry the planned post-contact trajectory); 4 no space left on the device; "
+    "130 interrupted (Ctrl-C, SIGINT); 143 stopped (SIGTERM)."
 )
 
 app = typer.Typer(

@@ -73,7 +73,9 @@ def simulate_contact(scenario: ScenarioArg, pre: PreOpt, post: PostOpt, output: 
                      json_out: JsonOpt = False, quiet: QuietOpt = False) -> None:
     """Simulate the capture in MuJoCo with the dual-arm coordinated compliance controller (paper section
     III): follow the pre-contact plan, squeeze the moving box, carry it along the post-contact trajectory.
-    Writes a simulation-log artifact; exit 1 if the capture fails (the log is still written)."""
+    Writes a simulation-log artifact; exit 1 if the capture fails (the log is still written); exit 3, before
+    simulating, if the arms cannot carry the planned trajectory (a joint's torque, speed or position limit, or a
+    collision along it; the joint, the time and the excess named)."""
     from capturecli.contact.stage import run_simulate_contact
 
     s = load_scenario(scenario)
