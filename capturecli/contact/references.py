@@ -238,6 +238,17 @@ def postcontact_rows(grasp: Grasp, traj: ObjectTrajectory, p_W_P_m: Array, t_s: 
     return box, _relative_force(W_a, W_b, R_ab_c, p_ab_c), W_a, W_b, net_force_object(grasp, W_a, W_b)
 
 
+def check_trajectory_fits(s: Scenario, traj: ObjectTrajectory) -> None:
+    """The post-contact trajectory must cover the scenario's post-contact phase (BadInput if not)."""
+    ph = s.phases
+    if traj.t_s[0] > ph.contact_end_s + 1e-6 or traj.t_s[-1] < ph.postcontact_end_s - 1e-6:
+        raise BadInput(
+            f"the post-contact trajectory covers t = {traj.t_s[0]:g} .. {traj.t_s[-1]:g} s, but this scenario's "
+            f"post-contact phase is {ph.contact_end_s:g} .. {ph.postcontact_end_s:g} s; re-run "
+            "`capture optimise-postcontact` for it."
+        )
+
+
 def build_references(s: Scenario, grasp: Grasp, post: PostcontactTrajectory,
                      master_twist_start: Array | None = None, box_at_T: BoxState | None = None) -> ReferenceTrack:
     """All references on the control grid from the end of pre-contact to the end of post-contact.
@@ -253,12 +264,7 @@ def build_references(s: Scenario, grasp: Grasp, post: PostcontactTrajectory,
     t_touch = ph.precontact_end_s + c.approach_duration_s
     t_ramp = (t_touch, t_touch + c.force_ramp_duration_s)
     traj = post.trajectory
-    if traj.t_s[0] > ph.contact_end_s + 1e-6 or traj.t_s[-1] < ph.postcontact_end_s - 1e-6:
-        raise BadInput(
-            f"the post-contact trajectory covers t = {traj.t_s[0]:g} .. {traj.t_s[-1]:g} s, but this scenario's "
-            f"post-contact phase is {ph.contact_end_s:g} .. {ph.postcontact_end_s:g} s; re-run "
-            "`capture optimise-postcontact` for it."
-        )
+    check_trajectory_fits(s, traj)
     contact = t < ph.contact_end_s - 1e-9
     tc, tp = t[contact], t[~contact]
     phase = _phases(t, t_touch, ph.contact_end_s)

@@ -16,8 +16,8 @@ from capturecli.artifacts.precontact_plan import PrecontactPlan, read_precontact
 from capturecli.artifacts.simulation_log import write_simulation_channels
 from capturecli.contact.arm_feasibility import CarriedCheck, check_carried_trajectory, infeasible_message
 from capturecli.contact.metrics import CaptureMetrics, capture_metrics, goal_in_world
-from capturecli.contact.references import frame_P_origin, grasp_from_posture
-from capturecli.contact.simulate import SimulationLog, simulate_capture
+from capturecli.contact.references import check_trajectory_fits, frame_P_origin, grasp_from_posture
+from capturecli.contact.simulate import SimulationLog, check_plan_fits, simulate_capture
 from capturecli.errors import Infeasible
 from capturecli.fileio import check_output_path
 from capturecli.robot.model import load_dual_arm
@@ -65,6 +65,8 @@ def _summary(s: Scenario, log: SimulationLog, metrics: CaptureMetrics, post: Pos
 def check_arms(s: Scenario, plan: PrecontactPlan, post: PostcontactTrajectory) -> CarriedCheck:
     """The nominal carried trajectory checked against the arms' limits from the plan's final posture; raises
     Infeasible (exit 3) naming the joint, the time and the excess when the arms cannot follow it."""
+    check_plan_fits(s, plan)  # the inputs' own problems first (BadInput, exit 2)
+    check_trajectory_fits(s, post.trajectory)
     arm_model = load_dual_arm(s.robot)
     grasp = grasp_from_posture(s, arm_model, plan.q_precontact_rad, check=not s.senses_object)
     check = check_carried_trajectory(s, arm_model, plan.q_precontact_rad, grasp.T_O_pre, post.trajectory)
