@@ -261,13 +261,21 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
                         d_free_min, d_object_min, violations, time.perf_counter() - wall0)
 
 
+_ADVICE = {
+    "torque": "lighten the load or slow the post-contact motion (a longer phase or a nearer goal)",
+    "speed": "slow the post-contact motion (a longer phases.postcontact_duration_s or a nearer goal)",
+    "position": "move the goal or the capture within the joints' ranges (robot.limits, postcontact.goal)",
+    "reach": "move the goal or the capture within the arms' reach",
+    "clearance": "move the goal, the capture or the obstacles",
+}
+
+
 def infeasible_message(check: CarriedCheck) -> str:
-    """The refusal's paragraph: the first violation, and how many more there are."""
+    """The refusal's paragraph: the first violation, up to three more, what was checked and what to change."""
     first, more = check.violations[0], check.violations[1:]
     tail = ""
     if more:
         tail = " Also: " + "; ".join(v.describe() for v in more[:3]) + ("; ..." if len(more) > 3 else "") + "."
     return (f"the arms cannot carry the box along the post-contact trajectory: {first.describe()}.{tail} "
             "Checked before the simulation on the nominal motion (both palms following the planned box by IK, "
-            "joint torques by inverse dynamics with the planned palm wrenches); lighten the load, slow the "
-            "post-contact motion (a longer phases.postcontact_duration_s or a nearer goal) or move the capture.")
+            f"joint torques by inverse dynamics with the planned palm wrenches); {_ADVICE[first.kind]}.")

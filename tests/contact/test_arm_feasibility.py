@@ -14,12 +14,14 @@ import yaml
 from capturecli.artifacts import POSTCONTACT_TRAJECTORY, PRECONTACT_PLAN, ArtifactWriter
 from capturecli.artifacts.postcontact_trajectory import write_trajectory_channels
 from capturecli.artifacts.precontact_plan import write_plan_channels
-from capturecli.contact.arm_feasibility import check_carried_trajectory
+from capturecli.contact.arm_feasibility import check_carried_trajectory, infeasible_message
 from capturecli.contact.references import grasp_from_posture
+from capturecli.robot import ur5
+from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import load_dual_arm
 from capturecli.scenario import load_scenario
 from tests.contact.inputs import joint_plan, lift_trajectory, precontact_posture
-from tests.helpers import DEFAULT_SCENARIO, run_cli
+from tests.helpers import DEFAULT_SCENARIO, run_cli, with_sections
 
 
 @pytest.fixture(scope="module")
@@ -45,6 +47,27 @@ def test_the_default_lift_is_within_the_arms_and_its_speeds_are_its_path_rates(l
     peak = summary["peak_torque_ratio"]["left"]
     assert peak["ratio"] == pytest.approx(c.torque_ratio[:, :6].max()) and peak["joint"].startswith("left_")
     assert summary["min_object_clearance_m"] is None or summary["min_object_clearance_m"] > 0.005
+
+
+def test_a_joint_range_the_carry_needs_is_named(default_scenario, lifted) -> None:
+    """The joint that turns most while the box is lifted gets a range that ends halfway: the palm cannot follow,
+    and the refusal names that joint at its limit, while it is there."""
+    s, c = default_scenario, lifted
+    dq = c.q_rad[-1] - c.q_rad[0]
+    j = int(np.argmax(np.abs(dq)))
+    arm, i = ARMS[j // 6], j % 6
+    limits = s.robot.limits.model_dump(mode="json")
+    side = "position_max_rad" if dq[j] > 0 else "position_min_rad"
+    limits[side][i] = float(c.q_rad[0, j] + 0.5 * dq[j])
+    narrow = with_sections(s, robot={**s.robot.model_dump(mode="json"), "limits": limits})
+    arm_model = load_dual_arm(narrow.robot)
+    q_pre = precontact_posture(s)
+    check = check_carried_trajectory(narrow, arm_model, q_pre, grasp_from_posture(s, arm_model, q_pre).T_O_pre,
+                                     lift_trajectory(narrow).trajectory)
+    v = check.violations[0]
+    assert (v.kind, v.joint) == ("position", f"{arm}_{ur5.JOINT_NAMES[i]}") and not check.feasible
+    assert c.t_s[0] < v.t_s < c.t_s[-1] and check.t_s[-1] < v.t_s  # stopped where the palm could not follow
+    assert f"joint {v.joint} stops at its" in infeasible_message(check)
 
 
 def _write_inputs(s_path: Path, out: Path) -> tuple[Path, Path]:
