@@ -59,8 +59,8 @@ ViolationKind = Literal["reach", "position", "speed", "torque", "clearance"]
 class Violation(NamedTuple):
     """One limit the carried trajectory breaks: which arm and joint (by name; '' for reach and clearance), the
     first instant t_first_s it is beyond the limit, and the worst: at t_s, value against limit (rad/s, N m; for
-    reach and position: the palm's pose error (m and rad) against the IK tolerance; clearance: m), ratio value /
-    limit (clearance: limit / distance)."""
+    reach and position: the palm's pose error (m and rad) against the IK tolerance; clearance: the distance (m,
+    < 0: penetration) against the clearance kept), ratio value / limit (NaN for a clearance)."""
 
     kind: ViolationKind
     arm: str
@@ -79,6 +79,8 @@ class Violation(NamedTuple):
             return (f"from t = {self.t_first_s:.2f} s the {self.arm} arm's joint {self.joint} needs more than its "
                     f"{what} limit of {self.limit:.3g} {unit}: up to {self.value:.3g} {unit} ({self.ratio:.2f}x) at "
                     f"t = {self.t_s:.2f} s")
+        if self.kind == "clearance":
+            return f"from t = {self.t_first_s:.2f} s {self.detail}"
         return f"at t = {self.t_s:.2f} s {self.detail}"
 
 
@@ -171,18 +173,27 @@ def _reach_violation(s: Scenario, arm: str, q_rad: Array, error: float, t_s: flo
                      "and rad)")
 
 
-def _clearance_violation(checker: SceneChecker, q: Array, t: float, held: tuple[str, ...]) -> Violation | None:
-    """The pair closest under CARRY_CLEARANCE_M at (q, t), named, or None."""
-    hits = [c for c in checker.contacts(q, t) if c.distance_m < CARRY_CLEARANCE_M
-            and not ({c.geom_a, c.geom_b} & set(held) and "object" in (c.geom_a, c.geom_b))]
-    if not hits:
+def _clearance_violation(checker: SceneChecker, q: Array, t_s: Array, dist: Array, held: tuple[str, ...]
+                         ) -> Violation | None:
+    """The first state of (q (n, 12), t_s (n,)) whose smallest distance dist (n,) m is under CARRY_CLEARANCE_M, and
+    the pair at the closest one, named (None if no state is that close)."""
+    close = np.flatnonzero(dist < CARRY_CLEARANCE_M)
+    if not close.size:
+        return None
+    i = int(np.argmin(dist))
+    t_first, t_worst = float(t_s[close[0]]), float(t_s[i])
+    hits = sorted((c for c in checker.contacts(q[i], t_worst) if c.distance_m < CARRY_CLEARANCE_M
+                   and not ({c.geom_a, c.geom_b} & set(held) and "object" in (c.geom_a, c.geom_b))),
+                  key=lambda c: c.distance_m)
+    if not hits:  # pragma: no cover - the same pass as dist's
         return None
     c = hits[0]
     arm = next((a for a in ARMS if c.geom_a.startswith(a)), "")
     d = c.distance_m
     gap = f"{d * 1e3:.1f} mm apart" if d >= 0 else f"{-d * 1e3:.1f} mm deep"
-    return Violation("clearance", arm, "", t, t, d, CARRY_CLEARANCE_M, CARRY_CLEARANCE_M / max(d, 1e-9),
-                     f"{c.geom_a} and {c.geom_b} are {gap} (the carried path keeps {CARRY_CLEARANCE_M * 1e3:g} mm)")
+    return Violation("clearance", arm, "", t_first, t_worst, d, CARRY_CLEARANCE_M, float("nan"),
+                     f"{c.geom_a} and {c.geom_b} come closer than the carried path keeps "
+                     f"({CARRY_CLEARANCE_M * 1e3:g} mm): {gap} at t = {t_worst:.2f} s")
 
 
 def post_step_s(traj: ObjectTrajectory) -> float:
@@ -242,12 +253,10 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
         done = k + 1
     followed = int(np.isfinite(q_path[:, 0]).sum())
     dist = checker.closest_holding_m(q_path[:followed], times[:followed], held) if followed else np.full((1, 2), np.inf)
-    close = np.flatnonzero(dist.min(axis=1) < CARRY_CLEARANCE_M)
-    if close.size:
-        i = int(close[0])
-        hit = _clearance_violation(checker, q_path[i], float(times[i]), held)
-        if hit is not None:
-            violations.append(hit)
+    hit = _clearance_violation(checker, q_path[:followed], times[:followed], dist.min(axis=1), held) \
+        if followed else None
+    if hit is not None:
+        violations.append(hit)
     d_free_min, d_object_min = (float(x) for x in dist.min(axis=0))
     t_s = traj.t_s[rows[:done]]
     qd_all, tau_all = out["qd"][:done], out["tau"][:done]
@@ -256,7 +265,7 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
     speed_ratio, torque_ratio = np.abs(qd_all) / v_max, np.abs(tau_all) / tau_max
     violations += _limit_violations("speed", speed_ratio, qd_all, v_max, t_s)
     violations += _limit_violations("torque", torque_ratio, tau_all, tau_max, t_s)
-    violations.sort(key=lambda v: (v.t_first_s, -v.ratio))
+    violations.sort(key=lambda v: (v.t_first_s, -np.nan_to_num(v.ratio)))
     return CarriedCheck(t_s, out["q"][:done], qd_all, out["qdd"][:done], tau_all, speed_ratio, torque_ratio,
                         d_free_min, d_object_min, violations, time.perf_counter() - wall0)
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 import yaml
@@ -16,10 +17,14 @@ from capturecli.artifacts.postcontact_trajectory import write_trajectory_channel
 from capturecli.artifacts.precontact_plan import write_plan_channels
 from capturecli.contact.arm_feasibility import check_carried_trajectory, infeasible_message
 from capturecli.contact.references import grasp_from_posture
+from capturecli.precontact.collision import SceneChecker
 from capturecli.robot import ur5
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import load_dual_arm
+from capturecli.robot.scene import build_scene, set_robot
 from capturecli.scenario import load_scenario
+from capturecli.scenario.env import object_pose_riding, platform_pose
+from capturecli.scenario.motion import Poses
 from tests.contact.inputs import joint_plan, lift_trajectory, precontact_posture
 from tests.helpers import DEFAULT_SCENARIO, run_cli, with_sections
 
@@ -68,6 +73,53 @@ def test_a_joint_range_the_carry_needs_is_named(default_scenario, lifted) -> Non
     assert (v.kind, v.joint) == ("position", f"{arm}_{ur5.JOINT_NAMES[i]}") and not check.feasible
     assert c.t_s[0] < v.t_s < c.t_s[-1] and check.t_s[-1] < v.t_s  # stopped where the palm could not follow
     assert f"joint {v.joint} stops at its" in infeasible_message(check)
+
+
+def test_the_palms_may_touch_the_box_they_hold_nothing_else_may(default_scenario, lifted) -> None:
+    """At the start of post-contact the palm plates touch the box (distance 0), the force sensors behind them are
+    the plate's thickness away; the box moved onto the left forearm is a robot-object collision."""
+    s, c = default_scenario, lifted
+    checker = SceneChecker(s)
+    p, R = (x[0] for x in object_pose_riding(s, s.phases.contact_end_s))
+    plates = ("left_palm_plate", "right_palm_plate")
+
+    def box_at(p_m: np.ndarray) -> None:
+        checker.predict_bodies(lambda t: Poses(np.tile(p_m, (len(t), 1)), np.tile(R, (len(t), 1, 1))),
+                               lambda t: platform_pose(s, t))
+
+    box_at(p)
+    q, t = c.q_rad[:1], c.t_s[:1]
+    assert abs(checker.closest_holding_m(q, t, ())[0, 1]) < 1e-6  # the plates themselves touch
+    assert checker.closest_holding_m(q, t, plates)[0, 1] == pytest.approx(s.robot.palm_thickness_m, abs=1e-6)
+    scene = build_scene(s)
+    d = scene.new_data()
+    set_robot(scene, d, q[0])
+    mujoco.mj_kinematics(scene.model, d)
+    box_at(d.geom_xpos[scene.model.geom("left_forearm_link_c0").id].copy())
+    assert checker.closest_holding_m(q, t, plates)[0, 1] < -0.01
+
+
+def test_an_obstacle_in_the_arms_way_while_carrying_is_named(default_scenario, lifted) -> None:
+    """A 3 cm sphere 12 cm above where the left forearm starts the lift (it rises 12 cm): the forearm comes closer
+    than 5 mm during post-contact and runs into it by the end; the refusal names both and the depth."""
+    s, c = default_scenario, lifted
+    scene = build_scene(s)
+    d = scene.new_data()
+    set_robot(scene, d, c.q_rad[0])
+    mujoco.mj_kinematics(scene.model, d)
+    above = d.geom_xpos[scene.model.geom("left_forearm_link_c0").id] + np.array([0.0, 0.0, 0.12])
+    lamp = [{"name": "lamp", "shape": {"kind": "sphere", "radius_m": 0.03},
+             "motion": {"type": "static", "pose": {"position_m": above.tolist()}}}]
+    s2 = with_sections(s, obstacles=lamp)
+    arm_model = load_dual_arm(s2.robot)
+    q_pre = precontact_posture(s2)
+    check = check_carried_trajectory(s2, arm_model, q_pre, grasp_from_posture(s2, arm_model, q_pre).T_O_pre,
+                                     lift_trajectory(s2).trajectory)
+    v = check.violations[0]
+    assert v.kind == "clearance" and v.arm == "left" and s.phases.contact_end_s < v.t_first_s < v.t_s
+    assert v.value < 0 and check.min_clearance_m == pytest.approx(v.value)
+    assert "left_forearm_link_c0 and obstacle_lamp" in v.describe() and "mm deep" in v.describe()
+    assert check.t_s.size == c.t_s.size  # a collision does not stop the check: the torques are all there
 
 
 def _write_inputs(s_path: Path, out: Path) -> tuple[Path, Path]:
