@@ -206,7 +206,7 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
                              traj: ObjectTrajectory, checker: SceneChecker | None = None) -> CarriedCheck:
     """Follow the nominal carried box from the pre-contact posture q_precontact_rad (12,) with the grasp T_O_pre
     (each palm's pre-contact placement in O) and judge the arms' limits along it (module docstring). Without a
-    checker, one is built for the scenario (about 70 ms)."""
+    checker, one is built for the scenario (about 40 ms)."""
     from capturecli.precontact.collision import SceneChecker
 
     wall0 = time.perf_counter()
