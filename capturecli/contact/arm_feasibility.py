@@ -32,6 +32,7 @@ import pinocchio as pin
 
 from capturecli.closedloop.carried_path import (
     CARRY_CLEARANCE_M,
+    IK_STEP_RAD,
     IK_TOLERANCE,
     carried_box_path,
     contact_placements,
@@ -237,8 +238,9 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
     q = np.asarray(q_precontact_rad, dtype=float).copy()
     q_path = np.full((len(path), 12), np.nan)
     done = 0
+    ahead = np.zeros(12)  # where the last sample's joint motion leads by this one (a closer IK seed)
     for i, (t, T_W_O) in enumerate(path):
-        step = palms_on_box(s, arm_model, q, T_W_O, contact)
+        step = palms_on_box(s, arm_model, q + ahead, T_W_O, contact)
         if step.arm:
             violations.append(_reach_violation(s, step.arm, step.q_rad, step.error, t))
             break
@@ -251,6 +253,11 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
         jm = dyn.holding(q, T_W_O, contact, BoxMotion(*(x[k] for x in box)), wrench)
         out["q"][k], out["qd"][k], out["qdd"][k], out["tau"][k] = q, jm.qd, jm.qdd, jm.tau
         done = k + 1
+        if i + 1 < len(path):
+            dt = path[i + 1][0] - t
+            ahead = jm.qd * dt + 0.5 * jm.qdd * dt * dt
+            if np.abs(ahead).max() > IK_STEP_RAD:  # near a singularity: small steps from here (the branch)
+                ahead = np.zeros(12)
     followed = int(np.isfinite(q_path[:, 0]).sum())
     dist = checker.closest_holding_m(q_path[:followed], times[:followed], held) if followed else np.full((1, 2), np.inf)
     hit = _clearance_violation(checker, q_path[:followed], times[:followed], dist.min(axis=1), held) \
