@@ -52,6 +52,13 @@ def metrics_table(summary: dict) -> Table:
     t.add_row("final pose", f"{_f(summary['final_box_position_error_mm'])} mm and "
               f"{_f(summary['final_box_orientation_error_deg'], '.3f')} deg from the goal; "
               f"{'held' if summary['held_at_end'] else 'NOT held'} at the end")
+    arms = summary.get("arm_check")
+    if arms:
+        torque, speed = arms["peak_torque_ratio"], arms["peak_speed_ratio"]
+        t.add_row("arms (planned)", "peak torque / effort limit " + ", ".join(
+            f"{a} {p['ratio']:.2f} ({p['joint']}, t = {p['t_s']:.2f} s)" for a, p in torque.items() if p)
+            + "; peak speed / limit " + ", ".join(f"{a} {p['ratio']:.2f} ({p['joint']})"
+                                                for a, p in speed.items() if p))
     tm = summary["timing"]
     t.add_row("speed", f"{tm['sim_time_s']:.1f} s simulated in {tm['loop_s'] + tm['setup_s'] + tm['assemble_s']:.2f} s "
               f"({tm['real_time_factor']:.1f}x real time; controller {tm['controller_s']:.2f} s, physics "
@@ -66,7 +73,9 @@ def simulate_contact(scenario: ScenarioArg, pre: PreOpt, post: PostOpt, output: 
                      json_out: JsonOpt = False, quiet: QuietOpt = False) -> None:
     """Simulate the capture in MuJoCo with the dual-arm coordinated compliance controller (paper section
     III): follow the pre-contact plan, squeeze the moving box, carry it along the post-contact trajectory.
-    Writes a simulation-log artifact; exit 1 if the capture fails (the log is still written)."""
+    Writes a simulation-log artifact; exit 1 if the capture fails (the log is still written); exit 3, before
+    simulating, if the arms cannot carry the planned trajectory (a joint's torque, speed or position limit, or a
+    collision along it; the joint, the time and the excess named)."""
     from capturecli.contact.stage import run_simulate_contact
 
     s = load_scenario(scenario)

@@ -421,6 +421,27 @@ class SceneChecker:
         keep = (d.contact.geom[:n] != self._object_geom).all(axis=1)
         return float(d.contact.dist[:n][keep].min()) if keep.any() else float("inf")
 
+    def closest_holding_m(self, q: Array, t: Array, held_geoms: tuple[str, ...]) -> Array:
+        """At states q (n, 12) rad, t (n,) s: (n, 2) m, the smallest distance among the checked pairs without the
+        object, and the smallest between the object and a robot geom other than held_geoms (the palms that hold
+        it); inf where no pair is reported within its margin (the carried-trajectory check,
+        contact/arm_feasibility.py). The states are stacked at once (one pass per state)."""
+        held = np.array([self.model.geom(g).id for g in held_geoms], dtype=int)
+        out = np.full((np.atleast_1d(t).shape[0], 2), np.inf)
+        d = self.data
+        for i in self._passes(q, t):
+            n = d.ncon
+            if not n:
+                continue
+            geom, dist = d.contact.geom[:n], d.contact.dist[:n]
+            on_object = (geom == self._object_geom).any(axis=1)
+            touching = on_object & ~np.isin(geom, held).any(axis=1)
+            if (~on_object).any():
+                out[i, 0] = dist[~on_object].min()
+            if touching.any():
+                out[i, 1] = dist[touching].min()
+        return out
+
     def contacts(self, q: Array, t: float) -> list[Contact]:
         """The checked pairs closer than a valid state keeps at (q, t), closest first (for messages)."""
         for _ in self._passes(q, np.array([t])):
