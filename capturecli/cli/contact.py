@@ -25,15 +25,22 @@ def _f(x: float, fmt: str = ".2f") -> str:
     return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else format(x, fmt)
 
 
+def _milli(x: float | None) -> float | None:
+    return None if x is None else 1e3 * x
+
+
 def metrics_table(summary: dict) -> Table:
     """The printed summary of a capture."""
     t = key_value_table("capture")
     ok = summary["success"]
     t.add_row("result", "[green]success[/green]" if ok else f"[red]failed[/red]: {summary['failure']}")
     t.add_row("post-contact", f"{summary['postcontact_method']} trajectory")
-    t.add_row("first contact", f"t = {_f(summary['first_contact_s'])} s, peak impact force "
-              f"{_f(summary['peak_impact_force_n'], '.1f')} N")
     sm = summary
+    touch = " / ".join(_f(_milli(sm[f"touch_speed_{a}_m_s"]), ".1f") for a in ("left", "right"))
+    impulse = " / ".join(_f(sm[f"contact_impulse_{a}_n_s"], ".3f") for a in ("left", "right"))
+    t.add_row("first contact", f"t = {_f(summary['first_contact_s'])} s, peak impact force "
+              f"{_f(summary['peak_impact_force_n'], '.1f')} N; touch speed left / right {touch} mm/s, impulse "
+              f"{impulse} N s; squeeze {_f(sm['squeeze_at_postcontact_n'], '.1f')} N when post-contact begins")
     t.add_row("relative force", f"target {_f(sm['relative_force_target_n'], '.1f')} N; within "
               f"+-{_f(sm['relative_force_settle_tolerance_n'], '.2f')} N (2 %) from t = "
               f"{_f(sm['relative_force_settled_s'])} s on; error max {_f(sm['relative_force_max_error_n'])} N, "

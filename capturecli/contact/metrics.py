@@ -6,8 +6,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from capturecli.contact.impact import contact_impulse_n_s, touch_normal_speed_m_s
 from capturecli.contact.references import Phase
 from capturecli.contact.simulate import ARMS, SimulationLog
+from capturecli.robot.model import load_dual_arm
 from capturecli.scenario import Scenario
 from capturecli.spatial import Array, rotation_from_quat_wxyz, rotation_from_rpy, rotation_log
 
@@ -24,6 +26,13 @@ class CaptureMetrics(NamedTuple):
     completed: bool  # the simulation ran to the end of post-contact
     first_contact_s: float
     peak_impact_force_n: float  # largest palm force within simulation.impact_window_s of first contact
+    # impact.py: each palm's closing speed along its normal relative to the box just before it touched (m/s)
+    # and its normal contact impulse over simulation.impact_window_s from then (N s)
+    touch_speed_left_m_s: float
+    touch_speed_right_m_s: float
+    contact_impulse_left_n_s: float
+    contact_impulse_right_n_s: float
+    squeeze_at_postcontact_n: float  # the relative force's normal component (measured) when post-contact begins
     relative_force_target_n: float  # |desired squeeze| at the end of the ramp (normal component of F_rd)
     relative_force_settle_tolerance_n: float
     relative_force_settled_s: float  # from then on |F_r,z - F_rd,z| stays within tolerance until contact ends
@@ -78,6 +87,7 @@ def capture_metrics(s: Scenario, log: SimulationLog, p_world_goal_m: Array | Non
     `goal_in_world`)."""
     if p_world_goal_m is None:
         p_world_goal_m = goal_in_world(s, log)
+    arm_model = load_dual_arm(s.robot)
     t, ph = log.t_s, log.phase
     events = log.events
     failures = [e for e in events if e.is_failure]
@@ -124,8 +134,9 @@ def capture_metrics(s: Scenario, log: SimulationLog, p_world_goal_m: Array | Non
     track_mm = float(np.max(e_p[post]) * 1e3) if post.any() else float("nan")
     squeeze_window = (t >= t_ramp_end - 1e-9) & (ph >= Phase.APPROACH)
     squeeze_err = float(np.max(np.abs(err_z[squeeze_window]))) if squeeze_window.any() else float("nan")
+    touch = {a: touch_normal_speed_m_s(arm_model, log, a) for a in ARMS}
     kind, failure = _first_failure(s, failures, completed, t, held_at_end, final_p, final_R, track_mm, squeeze_err,
-                                   target)
+                                   target, touch)
     return CaptureMetrics(
         success=not kind,
         failure=failure,
@@ -133,6 +144,11 @@ def capture_metrics(s: Scenario, log: SimulationLog, p_world_goal_m: Array | Non
         completed=completed,
         first_contact_s=t_first,
         peak_impact_force_n=_peak(log, impact),
+        touch_speed_left_m_s=touch["left"],
+        touch_speed_right_m_s=touch["right"],
+        contact_impulse_left_n_s=contact_impulse_n_s(log, "left", s.simulation.impact_window_s),
+        contact_impulse_right_n_s=contact_impulse_n_s(log, "right", s.simulation.impact_window_s),
+        squeeze_at_postcontact_n=float(abs(log.F_r[np.flatnonzero(post)[0], 2])) if post.any() else float("nan"),
         relative_force_target_n=target,
         relative_force_settle_tolerance_n=tol,
         relative_force_settled_s=settled_s,
@@ -157,9 +173,11 @@ def capture_metrics(s: Scenario, log: SimulationLog, p_world_goal_m: Array | Non
 
 
 def _first_failure(s: Scenario, failures: list, completed: bool, t: Array, held_at_end: bool, final_mm: float,
-                   final_deg: float, track_mm: float, squeeze_err_n: float, target_n: float) -> tuple[str, str]:
+                   final_deg: float, track_mm: float, squeeze_err_n: float, target_n: float,
+                   touch_m_s: dict[str, float]) -> tuple[str, str]:
     """(kind, sentence) of the first unmet condition of success (scenario section `success`), ('', '') if
-    every one is met."""
+    every one is met. A palm's touch speed is judged when it touched within the log (a run that starts in
+    contact has none)."""
     c = s.success
     if failures:
         return failures[0].kind, failures[0].detail
@@ -179,4 +197,8 @@ def _first_failure(s: Scenario, failures: list, completed: bool, t: Array, held_
     for kind, value, limit, unit, sentence in checks:
         if not np.isfinite(value) or value > limit:
             return kind, f"{sentence.format(v=value)} (success allows {limit:.3g} {unit})"
+    for arm, v in touch_m_s.items():
+        if np.isfinite(v) and v > c.max_touch_speed_m_s:
+            return "touch_speed", (f"the {arm} palm closes on the box at {v * 1e3:.0f} mm/s when it touches (success "
+                                   f"allows {c.max_touch_speed_m_s * 1e3:.3g} mm/s)")
     return "", ""

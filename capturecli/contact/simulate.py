@@ -66,6 +66,9 @@ class SimulationLog(SimulationRecord):
     servo_ctrl0: Array = field(default_factory=lambda: np.zeros((0, 12)))
     servo_dctrl: Array = field(default_factory=lambda: np.zeros((0, 12)))
     peak_normal_force_n: dict[str, Array] = field(default_factory=dict)
+    # each palm's normal contact impulse over each control period (N s: its touch sensor summed over the
+    # physics steps, times the step)
+    normal_impulse_n_s: dict[str, Array] = field(default_factory=dict)
     platform_load_n: Array = field(default_factory=lambda: np.zeros(0))  # box-platform normal force (N), NaN before
     lift_offset_m: Array = field(default_factory=lambda: np.zeros(0))  # load-transfer offset (load_transfer.py)
     grasp: Grasp | None = None
@@ -237,6 +240,7 @@ def simulate_capture(
     ctrl_rows = {name: np.full((n, 6), np.nan) for name in ("F_r", "F_rd", "dx_r", "master_error", "relative_error")}
     peak = {a: np.full(n, np.nan) for a in ARMS}
     peak_normal = {a: np.full(n, np.nan) for a in ARMS}
+    impulse = {a: np.full(n, np.nan) for a in ARMS}
     platform_load, lift_offset = np.full(n, np.nan), np.full(n, np.nan)
     estimates = EstimateRecord.empty(n) if tracking is not None else None
     touch_adr = {a: int(m.sensor_adr[m.sensor(f"{a}_palm_touch").id]) for a in ARMS}
@@ -342,6 +346,7 @@ def simulate_capture(
             f = sensor_buf[:, f_adr[a]:f_adr[a] + 3] + payload[a].mass_kg * (R_ft[a].T @ gravity_w)
             peak[a][k] = float(np.sqrt(np.einsum("ij,ij->i", f, f).max()))
             peak_normal[a][k] = float(sensor_buf[:, touch_adr[a]].max())
+            impulse[a][k] = float(sensor_buf[:, touch_adr[a]].sum()) * h
     if progress is not None:
         progress(float(t_grid[steps - 1]))
     wall2 = time.perf_counter()
@@ -363,6 +368,7 @@ def simulate_capture(
     log.estimate = estimates.slice(sl) if estimates is not None else None
     log.servo_setpoint_rad, log.servo_ctrl0, log.servo_dctrl = setpoint[sl], ctrl0[sl], dctrl[sl]
     log.peak_normal_force_n = {a: v[sl] for a, v in peak_normal.items()}
+    log.normal_impulse_n_s = {a: v[sl] for a, v in impulse.items()}
     log.platform_load_n, log.lift_offset_m = platform_load[sl], lift_offset[sl]
     log.world = world
     log.timing = {"setup_s": wall1 - wall0, "loop_s": wall2 - wall1, "controller_s": wall_ctrl,

@@ -27,3 +27,6 @@ class SuccessCriteria(Model):
     max_squeeze_error_fraction: Annotated[float, Field(gt=0.0, le=10.0)] = Field(
         default=0.2, description="the largest error of the relative force's normal component (the squeeze) from "
         "the end of the force ramp to the end of post-contact, as a fraction of the target squeeze")
+    max_touch_speed_m_s: Annotated[float, Field(gt=0.0, le=10.0)] = Field(
+        default=0.05, description="each palm closes on its face at most this fast relative to the box when it "
+        "touches (m/s, along the palm's normal, just before the touch: contact/impact.py)")

@@ -99,3 +99,47 @@ def test_the_right_arm_can_be_the_master(default_scenario, inputs) -> None:
     hold = (log.t_s > 14.0) & (log.phase == Phase.SQUEEZE)
     np.testing.assert_allclose(log.F_r[hold, 2], log.F_rd[hold, 2], atol=0.05 * 65.0)
     assert log.grasp is not None and log.grasp.master == "right"
+
+
+def test_touch_speed_and_impulse_agree_with_the_logged_motion_and_forces(default_scenario, short_run) -> None:
+    """impact.py against independent figures of the same log: the closing speed (from J(q) qd and the box's
+    twist) against finite differences of the logged palm and box positions along the palm normal; the impulse
+    (touch sensor, every physics step) against the contact wrench's normal force sampled every control period
+    (trapezoid); both palms touch slowly (the approach is planned to touch at low speed)."""
+    from capturecli.contact.impact import contact_impulse_n_s, first_touch_s, touch_normal_speed_m_s
+    from capturecli.robot.model import load_dual_arm
+    from capturecli.spatial import rotation_from_quat_wxyz
+
+    s, log = default_scenario, short_run
+    arms = load_dual_arm(s.robot)
+    dt, window = s.controller.period_s, 0.2
+    for arm in ("left", "right"):
+        t_touch = first_touch_s(log, arm)
+        k = int(np.searchsorted(log.t_s, t_touch - 1e-9)) - 1
+        speed = touch_normal_speed_m_s(arms, log, arm)
+        n = rotation_from_quat_wxyz(log.palm_quat_wxyz[arm][k])[:, 2]
+        # the gap along n between the palm origin and the box point under it, closing rate over +-1 period
+        gap = [(log.box_position_m[j] - log.palm_position_m[arm][j]) @ n for j in (k - 1, k + 1)]
+        fd_speed = -(gap[1] - gap[0]) / (2 * dt)
+        assert -1e-3 < speed < 0.05  # the master palm arrives at rest on its face (about 0), the slave closes
+        assert speed == pytest.approx(fd_speed, abs=2e-3)
+        impulse = contact_impulse_n_s(log, arm, window)
+        rows = (log.t_s >= t_touch - dt - 1e-9) & (log.t_s < t_touch + window - 1e-9)
+        sampled = float(np.trapezoid(np.clip(log.wrench_contact[arm][rows, 2], 0.0, None), dx=dt))
+        assert impulse > 0.0
+        assert impulse == pytest.approx(sampled, rel=0.15)
+
+
+def test_a_touch_faster_than_allowed_is_not_a_success(default_scenario, short_run) -> None:
+    """The touch-speed criterion judges the slave's measured closing speed (about 0.5 mm/s here): allowed
+    50 mm/s it passes, allowed 0.1 mm/s it is the failure named."""
+    from capturecli.contact.metrics import _first_failure, capture_metrics
+
+    m = capture_metrics(default_scenario, short_run)
+    fast = max(m.touch_speed_left_m_s, m.touch_speed_right_m_s)
+    assert 1e-4 < fast < default_scenario.success.max_touch_speed_m_s
+    strict = default_scenario.model_copy(update={"success": default_scenario.success.model_copy(
+        update={"max_touch_speed_m_s": 1e-4})})
+    kind, why = _first_failure(strict, [], True, short_run.t_s, True, 0.0, 0.0, 0.0, 0.0, 1.0,
+                               {"left": m.touch_speed_left_m_s, "right": m.touch_speed_right_m_s})
+    assert kind == "touch_speed" and "mm/s when it touches" in why
