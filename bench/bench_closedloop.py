@@ -33,7 +33,7 @@ from capturecli.pipeline import run_stages  # noqa: E402
 from capturecli.robustness.study import run_robustness  # noqa: E402
 from capturecli.scenario import Scenario, load_scenario  # noqa: E402
 
-MS = re.compile(r"\(([\d.]+) checks, ([\d.]+) ms\)")
+MS = re.compile(r"\(([\d.]+) checks, ([\d.]+) ms CPU, ([\d.]+) ms wall\)")
 RESOLVE = re.compile(r"solver ([\d.]+) ms, call ([\d.]+) ms")
 
 
@@ -64,6 +64,7 @@ def main() -> None:
     simulate_capture(nominal, plan, post)
     open_loop_s = time.perf_counter() - t0
     trial_s, retarget_ms, checks, replan_ms, replan_checks, resolve_ms, solver_ms, ok = [], [], [], [], [], [], [], 0
+    retarget_wall_ms: list[float] = []
     for i in range(args.trials):
         t0 = time.perf_counter()
         log = simulate_capture(s, plan, post, trial=i)
@@ -74,6 +75,7 @@ def main() -> None:
                 replanned = "re-plan" in e.detail  # a re-plan, or a refusal after trying one
                 (replan_checks if replanned else checks).append(float(m.group(1)))
                 (replan_ms if replanned else retarget_ms).append(float(m.group(2)))
+                retarget_wall_ms.append(float(m.group(3)))
             elif e.kind == "resolve" and (m := RESOLVE.search(e.detail)):
                 solver_ms.append(float(m.group(1)))
                 resolve_ms.append(float(m.group(2)))
@@ -92,10 +94,11 @@ def main() -> None:
           f"{load1[0]:.1f}")
     print(f"trial (in-process, wall): median {statistics.median(trial_s):.2f} s; open-loop capture of the nominal "
           f"world {open_loop_s:.2f} s (x{statistics.median(trial_s) / open_loop_s:.2f}); {ok}/{args.trials} succeed")
-    print(f"re-target decisions (wall ms): {_stats(retarget_ms)}; collision checks each: {_stats(checks)}")
-    print(f"decisions that re-planned (wall ms, posture search + OMPL + checks; the stated lead is "
+    print(f"re-target decisions (CPU ms): {_stats(retarget_ms)}; collision checks each: {_stats(checks)}")
+    print(f"decisions that re-planned (CPU ms, posture search + OMPL + checks; the stated lead is "
           f"{s.estimation.retarget.replan_lead_s * 1e3:.0f} ms): {_stats(replan_ms)}; checks each: "
           f"{_stats(replan_checks)}")
+    print(f"every decision in wall ms (CPU plus waiting for a core): {_stats(retarget_wall_ms)}")
     print(f"receding-horizon re-solves (ms): whole call {_stats(resolve_ms)}; solver {_stats(solver_ms)}; "
           f"budget 50 ms: {sum(x <= 50.0 for x in resolve_ms)}/{len(resolve_ms)} within")
     print(f"capture robustness: 1 worker {rates[1]:.3f} trials/s, 2 workers {rates[2]:.3f} trials/s "

@@ -388,7 +388,8 @@ def _retarget_detail(e: object) -> str:
     assert isinstance(e, RetargetEvent)
     what = ("re-targeted" if np.isnan(e.replanned_from_s) else f"re-planned from t = {e.replanned_from_s:.2f} s") \
         if e.accepted else f"re-target refused ({e.reason})"
-    return f"{what}: the palm targets moved {e.shift_m * 1e3:.1f} mm ({e.checks} checks, {e.cpu_s * 1e3:.1f} ms CPU)"
+    return (f"{what}: the palm targets moved {e.shift_m * 1e3:.1f} mm ({e.checks} checks, {e.cpu_s * 1e3:.1f} ms "
+            f"CPU, {e.wall_s * 1e3:.1f} ms wall)")
 
 
 class Replay(NamedTuple):
