@@ -188,7 +188,7 @@ def validate(
             warning = _workspace_warning(s)
             results.append({**_scenario_data(f, s), "warnings": [warning] if warning else []})
             report(None, scenario_table(s), f"ok {f}", quiet=quiet or json_out)
-            if warning and not json_out:
+            if warning and not (json_out or quiet):
                 console.print(f"[yellow]warning[/] {f}: {warning}", highlight=False, soft_wrap=True)
     if json_out:
         report(results, json_out=True)

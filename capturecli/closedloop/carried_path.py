@@ -96,14 +96,15 @@ def contact_placements(s: Scenario, T_O_pre: dict[str, pin.SE3]) -> dict[str, pi
     return {a: palm_in_object(s, a, 0.0, palm_roll(s, a, T_O_pre[a].rotation)) for a in ARMS}
 
 
-def palms_on_box(s: Scenario, arm_model: DualArm, q_rad: Array, T_W_O: pin.SE3, contact: dict[str, pin.SE3]
-                 ) -> PalmsOnBox:
+def palms_on_box(s: Scenario, arm_model: DualArm, q_rad: Array, T_W_O: pin.SE3, contact: dict[str, pin.SE3], *,
+                 stall_iterations: int | None = STALL_ITERATIONS) -> PalmsOnBox:
     """Both palms at T_W_O * contact[arm] by small IK steps from q_rad (the branch the controller's differential
-    IK stays on), within the joint limits."""
+    IK stays on), within the joint limits. stall_iterations: the IK's early stop (robot/ik.py), for a decision's
+    time budget; None (the arm check before simulation) runs every solve out."""
     q = np.asarray(q_rad, dtype=float)
     for a in ARMS:
         r = solve_palm_ik(arm_model, a, T_W_O * contact[a], q, s.robot.limits, tol=IK_TOLERANCE,
-                          max_step_rad=IK_STEP_RAD, max_iterations=400, stall_iterations=STALL_ITERATIONS)
+                          max_step_rad=IK_STEP_RAD, max_iterations=400, stall_iterations=stall_iterations)
         if not r.converged:
             return PalmsOnBox(r.q_rad, a, r.error)
         q = r.q_rad

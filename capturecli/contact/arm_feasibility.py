@@ -3,7 +3,8 @@
 Both palms follow the nominal box (closedloop/carried_path.py: riding the platform from the end of pre-contact
 to the end of contact, then the optimised trajectory re-anchored there) at their contact placements, by small
 IK steps from the plan's final posture (the branch the controller stays on), every CHECK_STEP_S of
-post-contact (at least MIN_POST_SAMPLES intervals over a shorter phase). At each post-contact sample:
+post-contact (at least MIN_POST_SAMPLES intervals over a shorter phase, at most every trajectory row). At each
+post-contact sample:
 
 - joint speeds, accelerations and torques of the arms holding the box as planned (robot/holding.py): the box's
   twist and its rate carried to each palm through its Jacobian, tau = RNEA(q, qd, qdd) + J^T [f; m] with [f; m]
@@ -52,7 +53,9 @@ if TYPE_CHECKING:
     from capturecli.scenario import Scenario
 
 CHECK_STEP_S = 0.05  # post-contact samples (V-A: 101 over 5 s; the optimised wrenches change over ~0.5 s)
-MIN_POST_SAMPLES = 100  # at least this many intervals over a short post-contact phase (0.25 s: 2.5 ms apart)
+# at least this many intervals over a short post-contact phase, or every row of the trajectory if it has fewer
+# (its rows are the samples: 10 ms apart on the shipped scenarios, so a 0.2 s phase gets 21)
+MIN_POST_SAMPLES = 100
 AT_LIMIT_RAD = 1e-6  # a joint this close to a position limit is at it
 ViolationKind = Literal["reach", "position", "speed", "torque", "clearance"]
 
@@ -240,7 +243,7 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
     done = 0
     ahead = np.zeros(12)  # where the last sample's joint motion leads by this one (a closer IK seed)
     for i, (t, T_W_O) in enumerate(path):
-        step = palms_on_box(s, arm_model, q + ahead, T_W_O, contact)
+        step = palms_on_box(s, arm_model, q + ahead, T_W_O, contact, stall_iterations=None)
         if step.arm:
             violations.append(_reach_violation(s, step.arm, step.q_rad, step.error, t))
             break
@@ -279,19 +282,25 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
 
 _ADVICE = {
     "torque": "lighten the load or slow the post-contact motion (a longer phase or a nearer goal)",
-    "speed": "slow the post-contact motion (a longer phases.postcontact_duration_s or a nearer goal)",
+    "speed": "slow the post-contact motion (a later phases.postcontact_end_s or a nearer goal)",
     "position": "move the goal or the capture within the joints' ranges (robot.limits, postcontact.goal)",
     "reach": "move the goal or the capture within the arms' reach",
     "clearance": "move the goal, the capture or the obstacles",
 }
 
 
-def infeasible_message(check: CarriedCheck) -> str:
-    """The refusal's paragraph: the first violation, up to three more, what was checked and what to change."""
+def infeasible_message(check: CarriedCheck, contact_end_s: float, source: str = "") -> str:
+    """The refusal's paragraph: the first violation, up to three more, what was checked and what to change
+    (a lost reach is the cause of what precedes it: its advice wins). contact_end_s: the end of the ride on the
+    platform (s); source: the artifact checked, named in the paragraph."""
     first, more = check.violations[0], check.violations[1:]
     tail = ""
     if more:
         tail = " Also: " + "; ".join(v.describe() for v in more[:3]) + ("; ..." if len(more) > 3 else "") + "."
-    return (f"the arms cannot carry the box along the post-contact trajectory: {first.describe()}.{tail} "
-            "Checked before the simulation on the nominal motion (both palms following the planned box by IK, "
-            f"joint torques by inverse dynamics with the planned palm wrenches); {_ADVICE[first.kind]}.")
+    where = ("while riding the box on the platform" if first.t_first_s <= contact_end_s + 1e-9
+             else "along the post-contact trajectory")
+    of = f" of {source}" if source else ""
+    advice = _ADVICE["reach" if any(v.kind == "reach" for v in check.violations) else first.kind]
+    return (f"the arms cannot hold the box {where}{of}: {first.describe()}.{tail} Checked before the simulation on "
+            "the nominal motion (both palms following the planned box by IK, joint torques by inverse dynamics "
+            f"with the planned palm wrenches); {advice}.")

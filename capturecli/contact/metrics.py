@@ -199,6 +199,6 @@ def _first_failure(s: Scenario, failures: list, completed: bool, t: Array, held_
             return kind, f"{sentence.format(v=value)} (success allows {limit:.3g} {unit})"
     for arm, v in touch_m_s.items():
         if np.isfinite(v) and v > c.max_touch_speed_m_s:
-            return "touch_speed", (f"the {arm} palm closes on the box at {v * 1e3:.0f} mm/s when it touches (success "
+            return "touch_speed", (f"the {arm} palm closes on the box at {v * 1e3:.3g} mm/s when it touches (success "
                                    f"allows {c.max_touch_speed_m_s * 1e3:.3g} mm/s)")
     return "", ""

@@ -62,7 +62,7 @@ def _summary(s: Scenario, log: SimulationLog, metrics: CaptureMetrics, post: Pos
     }
 
 
-def check_arms(s: Scenario, plan: PrecontactPlan, post: PostcontactTrajectory) -> CarriedCheck:
+def check_arms(s: Scenario, plan: PrecontactPlan, post: PostcontactTrajectory, source: str = "") -> CarriedCheck:
     """The nominal carried trajectory checked against the arms' limits from the plan's final posture; raises
     Infeasible (exit 3) naming the joint, the time and the excess when the arms cannot follow it."""
     check_plan_fits(s, plan)  # the inputs' own problems first (BadInput, exit 2)
@@ -71,7 +71,7 @@ def check_arms(s: Scenario, plan: PrecontactPlan, post: PostcontactTrajectory) -
     grasp = grasp_from_posture(s, arm_model, plan.q_precontact_rad, check=not s.senses_object)
     check = check_carried_trajectory(s, arm_model, plan.q_precontact_rad, grasp.T_O_pre, post.trajectory)
     if not check.feasible:
-        raise Infeasible(infeasible_message(check))
+        raise Infeasible(infeasible_message(check, s.phases.contact_end_s, source))
     return check
 
 
@@ -84,7 +84,7 @@ def run_simulate_contact(s: Scenario, pre_path: str | Path, post_path: str | Pat
     check_output_path(out_path)
     plan = read_precontact_plan(pre_path, s)
     post = read_postcontact_trajectory(post_path, s)
-    arms = check_arms(s, plan, post)
+    arms = check_arms(s, plan, post, str(post_path))
     log = simulate_capture(s, plan, post, progress=progress)
     metrics = capture_metrics(s, log)
     summary = _summary(s, log, metrics, post, plan, arms)

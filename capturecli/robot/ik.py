@@ -15,10 +15,13 @@ if TYPE_CHECKING:
     from capturecli.scenario.models import JointLimits
 
 
-# A solve whose error has not fallen by 1 % in 40 iterations is stuck against the joint limits: in the re-target's
-# posture searches four in five IK iterations were such solves running to max_iterations at a constant error
-# (about 0.1). Measured on 2,000 solves from random seeds: with 40, the same 634 converge, in 3.3x fewer
-# iterations; with 20, 7 that converge after a plateau (33-59 iterations) are lost (tests/robot/test_ik.py).
+# A solve whose error has not fallen by 1 % in 40 iterations is given up: in the re-target's posture searches
+# four in five IK iterations were solves running to max_iterations at a constant error (about 0.1, held by the
+# joint limits). Measured on 2,000 solves from random seeds with 0.3 rad steps: with 40, the same 634 converge,
+# in 3.3x fewer iterations; with 20, 7 that converge after a plateau (33-59 iterations) are lost
+# (tests/robot/test_ik_grasp.py). With 0.05 rad steps from far seeds (0.8 rad) a review lost 9 of 1,028 that
+# converge (the error rises, then falls): only decisions, whose seeds are near and whose time is budgeted, use
+# it (the V-A and Fig 7 studies gave the same outcomes, trial for trial, with it as without).
 STALL_ITERATIONS = 40
 STALL_FRACTION = 0.99
 
@@ -61,8 +64,8 @@ def solve_palm_ik(
     err = np.inf
     best_err, best_it = np.inf, 0
     # One kinematics pass per iteration gives both the placement and the Jacobian, and the clips are ufuncs:
-    # the same iterates as palm_placement + palm_jacobian + np.clip, at 2.6x less time per iteration (measured:
-    # 57 against 40 us; the re-target's posture searches are three quarters IK, tests/robot/test_ik.py).
+    # the same iterates as palm_placement + palm_jacobian + np.clip, in 1.4x less time per iteration (measured:
+    # 57 against 40 us; the re-target's posture searches are three quarters IK; tests/robot/test_ik_grasp.py).
     for it in range(max_iterations + 1):
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacement(model, data, fid)

@@ -72,7 +72,7 @@ def test_a_joint_range_the_carry_needs_is_named(default_scenario, lifted) -> Non
     v = check.violations[0]
     assert (v.kind, v.joint) == ("position", f"{arm}_{ur5.JOINT_NAMES[i]}") and not check.feasible
     assert c.t_s[0] < v.t_s < c.t_s[-1] and check.t_s[-1] < v.t_s  # stopped where the palm could not follow
-    assert f"joint {v.joint} stops at its" in infeasible_message(check)
+    assert f"joint {v.joint} stops at its" in infeasible_message(check, s.phases.contact_end_s)
 
 
 def test_the_palms_may_touch_the_box_they_hold_nothing_else_may(default_scenario, lifted) -> None:
@@ -151,6 +151,6 @@ def test_a_carry_beyond_the_arms_is_refused_with_exit_3_naming_the_joint(tmp_pat
     p = run_cli("simulate-contact", str(variant), "--pre", str(pre), "--post", str(post), "-o", str(out))
     assert p.returncode == 3, p.stderr
     first = p.stderr.split("Also:")[0]
-    assert "cannot carry the box" in first and limit in first, p.stderr
+    assert "cannot hold the box" in first and limit in first, p.stderr
     assert re.search(rf"joint (left|right)_{joint} needs more than", first), p.stderr
     assert "Traceback" not in p.stderr and not out.exists()

@@ -106,7 +106,7 @@ def test_touch_speed_and_impulse_agree_with_the_logged_motion_and_forces(default
     twist) against finite differences of the logged palm and box positions along the palm normal; the impulse
     (touch sensor, every physics step) against the contact wrench's normal force sampled every control period
     (trapezoid); both palms touch slowly (the approach is planned to touch at low speed)."""
-    from capturecli.contact.impact import contact_impulse_n_s, first_touch_s, touch_normal_speed_m_s
+    from capturecli.contact.impact import contact_impulse_n_s, first_touch_row, touch_normal_speed_m_s
     from capturecli.robot.model import load_dual_arm
     from capturecli.spatial import rotation_from_quat_wxyz
 
@@ -114,17 +114,18 @@ def test_touch_speed_and_impulse_agree_with_the_logged_motion_and_forces(default
     arms = load_dual_arm(s.robot)
     dt, window = s.controller.period_s, 0.2
     for arm in ("left", "right"):
-        t_touch = first_touch_s(log, arm)
-        k = int(np.searchsorted(log.t_s, t_touch - 1e-9)) - 1
+        k = first_touch_row(log, arm)
+        made = min(e.t_s for e in log.events if e.kind == "contact_made" and e.arm == arm)
+        assert log.peak_normal_force_n[arm][k - 1] == 0.0 and log.t_s[k] < made  # the touch, before the event
         speed = touch_normal_speed_m_s(arms, log, arm)
         n = rotation_from_quat_wxyz(log.palm_quat_wxyz[arm][k])[:, 2]
         # the gap along n between the palm origin and the box point under it, closing rate over +-1 period
         gap = [(log.box_position_m[j] - log.palm_position_m[arm][j]) @ n for j in (k - 1, k + 1)]
         fd_speed = -(gap[1] - gap[0]) / (2 * dt)
-        assert -1e-3 < speed < 0.05  # the master palm arrives at rest on its face (about 0), the slave closes
+        assert 0.0 < speed < 0.05
         assert speed == pytest.approx(fd_speed, abs=2e-3)
         impulse = contact_impulse_n_s(log, arm, window)
-        rows = (log.t_s >= t_touch - dt - 1e-9) & (log.t_s < t_touch + window - 1e-9)
+        rows = slice(k, k + round(window / dt) + 1)
         sampled = float(np.trapezoid(np.clip(log.wrench_contact[arm][rows, 2], 0.0, None), dx=dt))
         assert impulse > 0.0
         assert impulse == pytest.approx(sampled, rel=0.15)
