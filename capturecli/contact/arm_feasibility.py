@@ -301,6 +301,6 @@ def infeasible_message(check: CarriedCheck, contact_end_s: float, source: str = 
              else "along the post-contact trajectory")
     of = f" of {source}" if source else ""
     advice = _ADVICE["reach" if any(v.kind == "reach" for v in check.violations) else first.kind]
-    return (f"the arms cannot hold the box {where}{of}: {first.describe()}.{tail} Checked before the simulation on "
-            "the nominal motion (both palms following the planned box by IK, joint torques by inverse dynamics "
-            f"with the planned palm wrenches); {advice}.")
+    return (f"the arms cannot hold the box {where}: {first.describe()}.{tail} Checked before the simulation on "
+            f"the nominal motion{of} (both palms following the planned box by IK, joint torques by inverse "
+            f"dynamics with the planned palm wrenches); {advice}.")

@@ -82,6 +82,9 @@ class Sweep(Model):
         default_factory=lambda: ["optimise-postcontact"]
     )
     metrics: list[str] = Field(default_factory=list, description="summary fields to collect; empty: all numbers")
+    figure: Annotated[list[str], Field(max_length=4)] = Field(
+        default_factory=list, description="collected metrics to plot against the sweep's one parameter, a panel "
+        "each (results.png; empty: one metric, or the map of the first two parameters)")
 
     @model_validator(mode="after")
     def _consistent(self) -> Sweep:

@@ -20,6 +20,52 @@ def _numeric(df: pd.DataFrame, names: list[str]) -> list[str]:
     return [n for n in names if n in df.columns and pd.api.types.is_numeric_dtype(df[n])]
 
 
+def plot_panels(df: pd.DataFrame, x: str, metrics: list[str], path: Path, title: str) -> Path:
+    """One panel per metric (a column, or a metric name matched as `{stage}.{name}`) against input x, the cases
+    marked by status (ok: green dots joined; infeasible: red crosses; failed: black squares, with the value
+    where the stage reported one)."""
+    columns = [next((c for c in df.columns if c == m or c.split(".", 1)[-1] == m), m) for m in metrics]
+    fig, axes = plt.subplots(len(columns), 1, figsize=(7.5, 2.4 * len(columns) + 0.8), dpi=120, sharex=True,
+                             squeeze=False)
+    d = df.sort_values(x)
+    for ax, col in zip(axes[:, 0], columns, strict=True):
+        if col in d.columns:
+            y = pd.to_numeric(d[col], errors="coerce")
+            ok = d.status == "ok"
+            ax.plot(d[x][ok], y[ok], "o-", c="tab:green", label="ok")
+            for status in ("infeasible", "failed"):
+                sel = (d.status == status) & y.notna()
+                if sel.any():
+                    m, c = STATUS_STYLE[status]
+                    ax.plot(d[x][sel], y[sel], m, c=c, ms=8, label=status)
+        ax.set_ylabel(col.split(".", 1)[-1], fontsize=8)
+        ax.grid(alpha=0.3)
+        if y.notna().any() and set(y.dropna().unique()) <= {0.0, 1.0}:  # a yes/no metric (success)
+            ax.set_ylim(-0.15, 1.15)
+    for ax in axes[:, 0]:  # cases with no value (a stage before failed): marked along each panel's floor
+        floor = ax.get_ylim()[0]
+        for status in ("infeasible", "failed"):
+            sub = d[d.status == status]
+            if len(sub):
+                m, c = STATUS_STYLE[status]
+                ax.plot(sub[x], [floor] * len(sub), m, c=c, ms=8, alpha=0.6, label=status)
+    xs = pd.to_numeric(d[x], errors="coerce")
+    if xs.min() > 0 and xs.max() > 20 * xs.min():  # decades of the input: a log axis
+        axes[-1, 0].set_xscale("log")
+    axes[-1, 0].set_xlabel(x)
+    axes[0, 0].set_title(title)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    by_label = dict(zip(labels, handles, strict=True))
+    axes[0, 0].legend(by_label.values(), by_label.keys(), fontsize=8, loc="best")
+    fig.tight_layout()
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format="png")
+    finally:
+        plt.close(fig)
+    return path
+
+
 def plot_results(df: pd.DataFrame, input_names: list[str], metric: str | None, path: Path, title: str) -> Path:
     """Write a PNG of the results table; `metric` (a column) shades the ok cases."""
     axes_in = _numeric(df, input_names)

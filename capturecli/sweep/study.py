@@ -10,7 +10,7 @@ import pandas as pd
 from capturecli.fileio import ensure_output_dir, locked_dir
 from capturecli.sweep.cases import build_cases, load_sweep
 from capturecli.sweep.executor import Progress, run_cases
-from capturecli.sweep.plot import plot_results
+from capturecli.sweep.plot import plot_panels, plot_results
 from capturecli.sweep.results import results_frame, write_results
 
 __all__ = ["SweepOutcome", "run_sweep"]
@@ -36,7 +36,11 @@ def run_sweep(path: str | Path, out_dir: str | Path, *, workers: int = 1, dask_a
     names = [p.name for p in sweep.parameters]
     df = results_frame(rows, names)
     parquet, csv = write_results(df, out)
-    metric = next((c for c in df.columns if c.endswith("peak_force_n")), None)
-    png = plot_results(df, names, metric, out / "results.png", f"sweep {sweep.name}: {len(df)} cases")
+    title = f"sweep {sweep.name}: {len(df)} cases"
+    if sweep.figure and len(names) == 1 and pd.api.types.is_numeric_dtype(df[names[0]]):
+        png = plot_panels(df, names[0], list(sweep.figure), out / "results.png", title)
+    else:
+        metric = next((c for c in df.columns if c.endswith("peak_force_n")), None)
+        png = plot_results(df, names, metric, out / "results.png", title)
     counts = {k: int((df.status == k).sum()) for k in ("ok", "infeasible", "failed")}
     return SweepOutcome(df, parquet, csv, png, counts)

@@ -124,3 +124,38 @@ def test_a_crashed_worker_fails_its_cases_and_a_rerun_completes_them(tmp_path: P
     rows = run_cases(cases, out, ["optimise-postcontact"], [], workers=1, work=crash_on_odd_cases)
     assert [r["status"] for r in rows] == ["ok"] * 4 and len(_finished(out)) == 4
     assert all(p.stat().st_mtime_ns == t for p, t in finished.items()), "finished cases were run again"
+
+
+ONE_PARAMETER = """
+name: one
+base: {base}
+parameters:
+  - name: force_limit_n
+    values: [10.0, 20.0, 30.0]
+    targets:
+      - {{path: "postcontact.wrench_limits.max[*]"}}
+      - {{path: "postcontact.wrench_limits.min[*]", scale: -1}}
+stages: [optimise-postcontact]
+metrics: [peak_force_n, cost_n2s]
+figure: {figure}
+"""
+
+
+def test_a_one_parameter_sweep_plots_a_panel_per_figure_metric(tmp_path: Path) -> None:
+    """`figure` names the metrics plotted against the one parameter, a panel each: the PNG grows a panel per
+    metric and the infeasible case (10 N, as in Fig 8) is among the plotted ones; more than 4 is bad input."""
+    import matplotlib.image as mpimg
+
+    base = ROOT / "scenarios/paper_fig8_f30_s1.yaml"
+    heights = []
+    for n, figure in enumerate((["peak_force_n"], ["peak_force_n", "cost_n2s"]), start=1):
+        f = tmp_path / f"one{n}.yaml"
+        f.write_text(ONE_PARAMETER.format(base=base, figure=figure))
+        out = run_sweep(f, tmp_path / f"out{n}")
+        assert out.counts["infeasible"] >= 1 and out.counts["ok"] >= 1
+        heights.append(mpimg.imread(out.plot).shape[0])
+    assert heights[1] > 1.5 * heights[0]
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(ONE_PARAMETER.format(base=base, figure=["peak_force_n"] * 5))
+    r = subprocess.run([sys.executable, "-m", "capturecli", "validate", str(bad)], capture_output=True, text=True)
+    assert r.returncode == 2 and "figure" in r.stderr and "Traceback" not in r.stderr
