@@ -49,3 +49,20 @@ def test_cli_run_exit_codes_and_table(tmp_path: Path) -> None:
     assert r.returncode == 0 and "post.mcap" in r.stdout and "squeeze" in r.stdout
     r = run_cli("run", str(DEFAULT_SCENARIO), "--out", str(tmp_path / "a"), "--stage", "bogus")
     assert r.returncode == 2 and "unknown stage" in r.stderr
+
+
+def test_a_fast_heavy_box_is_captured_end_to_end_arriving_moving(tmp_path: Path) -> None:
+    """Issue 11: 12.5 kg at 0.4 m/s (5 kg m/s) with gravity, the plan arriving at the box's velocity; the
+    rest-to-rest arrival of the same scenario cannot be timed (the box sweeps the trailing palm's way)."""
+    s = load_scenario(SCENARIOS / "fast_fig7_12kg_040.yaml")
+    out = run_stages(s, tmp_path, THREE)
+    assert [o.status for o in out] == ["ok", "ok", "ok"], [o.message for o in out]
+    sim = out[2].summary
+    assert sim["success"] and s.object.mass_kg * 0.4 == 5.0
+    assert max(sim["touch_speed_left_m_s"], sim["touch_speed_right_m_s"]) <= s.success.max_touch_speed_m_s
+    assert sim["arm_check"]["feasible"]
+    assert out[1].summary["arrival"]["mode"] == "moving"
+    rest = s.model_copy(update={"precontact": s.precontact.model_copy(
+        update={"arrival": s.precontact.arrival.model_copy(update={"mode": "rest"})})})
+    again = run_stages(rest, tmp_path / "rest", ("plan-precontact",))
+    assert again[0].status == "failed" and "acceleration limits" in again[0].message

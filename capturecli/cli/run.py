@@ -23,6 +23,8 @@ def _fig(summary: dict[str, Any], key: str, text: str, scale: float = 1.0) -> st
     v = summary.get(key)
     if not isinstance(v, (int, float)) or isinstance(v, bool):
         return None
+    if v != v:  # NaN: the quantity is undefined for this run
+        return "squeeze never settled within 2 % before post-contact" if key == "relative_force_rms_error_n" else None
     return text.format(v * scale)
 
 

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from capturecli.precontact.arrival_law import ArrivalSegment
 from capturecli.precontact.collision import SceneChecker
 from capturecli.precontact.timing import REST_TO_REST, TimeLaw
 from capturecli.spatial import Array
@@ -152,25 +153,46 @@ class EdgeChecker:
             return False
         return True
 
-    def _clear(self, q_a: Array, t_a: float, q_b: Array, t_b: float) -> bool:
+    def arrival_valid(self, segment: ArrivalSegment) -> bool:
+        """Whether the moving arrival's segment (arrival_law.py) stays within the joint speed and acceleration
+        limits (exactly) and keeps every clearance at every instant (the refinement below, with the segment's
+        travel bound)."""
+        self.tally[0] += 1
+        if self.out_of_time():
+            return False
+        if segment.dt_s <= 0.0:
+            self.tally[1] += 1
+            return False
+        if segment.usage(self.v_max, self.a_max) > 1.0:
+            self.tally[2] += 1
+            return False
+        if not self._clear(segment.q_a_rad, segment.t_a_s, segment.q_b_rad, segment.t_b_s, segment):
+            self.tally[3] += 1
+            return False
+        return True
+
+    def _clear(self, q_a: Array, t_a: float, q_b: Array, t_b: float, segment: ArrivalSegment | None = None
+               ) -> bool:
         """The distance-based refinement of the module docstring. Under a straight-line law with progress b
         (timing.py), pair p's distance changes over a stretch [u_0, u_1] by at most
         need_p = (b(u_1) - b(u_0)) reach_p + (u_1 - u_0) scene_p, reach_p = |q_b - q_a| . L_p the robot's part
         over the whole motion and scene_p = v_p (t_b - t_a) the scene's. Written for few numpy calls per level:
-        the planner makes thousands of these checks per plan, each with one to a few states."""
+        the planner makes thousands of these checks per plan, each with one to a few states. With a `segment`
+        (the moving arrival, which leaves the straight line) its bound_progress and travel_rad take the places of
+        b and |q_b - q_a|, and its states are its own positions."""
         keep, dt = self.keep_m, t_b - t_a
         s_b = self.state_slack(q_b, t_b)  # the new state of a tree's extension first: most motions end there
         s_a = self.state_slack(q_a, t_a) if s_b is not None else None
         if s_a is None:
             return False
         dq = q_b - q_a
-        reach = np.abs(dq) @ self.lever_arms_T  # (n_pairs,) m
+        reach = (np.abs(dq) if segment is None else segment.travel_rad) @ self.lever_arms_T  # (n_pairs,) m
         scene = dt * self._pair_speeds.window_m_s(t_a, t_b)  # (n_pairs,) m
-        progress = self.law.progress
+        progress = self.law.progress if segment is None else segment.bound_progress
         # The open stretches (their ends as fractions u of the motion's time, the progress b and the slacks
         # there) and the pairs not yet known to be safe on all of them (a pair safe on every open stretch is
         # safe throughout).
-        u0, u1, b0, b1 = _ZERO, _ONE, _ZERO, _ONE
+        u0, u1, b0, b1 = _ZERO, _ONE, _ZERO, _ONE if segment is None else progress(_ONE)
         s0, s1 = s_a[None, :], s_b[None, :]
         pairs = self._all_pairs
         for _ in range(MAX_LEVELS):
@@ -198,7 +220,8 @@ class EdgeChecker:
                 order = np.lexsort((owner, _RANK[n[owner], j]))
             bm = progress(um)
             b_check = bm[order]
-            got = self.checker.slacks(q_a + np.multiply.outer(b_check, dq), t_a + um[order] * dt,
+            states = q_a + np.multiply.outer(b_check, dq) if segment is None else segment.positions(um[order])
+            got = self.checker.slacks(states, t_a + um[order] * dt,
                                       stop_below=keep, pairs=pairs)
             if len(got) < len(order):
                 return False  # a state that is not valid (slacks stops there)

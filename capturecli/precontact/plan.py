@@ -26,9 +26,16 @@ from capturecli.artifacts.precontact_plan import (
 from capturecli.errors import Infeasible, StageFailed
 from capturecli.fileio import check_output_path
 from capturecli.precontact.arrival import ArrivalBlocked, blocked_arrival
+from capturecli.precontact.arrival_law import ArrivalSegment, ArrivingTrajectory
 from capturecli.precontact.collision import SceneChecker
-from capturecli.precontact.deadline import DEFAULT_TIMEOUT_S, Deadline
+from capturecli.precontact.deadline import DEFAULT_TIMEOUT_S, Deadline, TimedOut
 from capturecli.precontact.edges import EdgeChecker, scenario_edge_checker
+from capturecli.precontact.moving_arrival import (
+    MovingArrival,
+    moving_arrival,
+    palm_position_error_m,
+    palm_twist_errors,
+)
 from capturecli.precontact.pairs import PairPolicy
 from capturecli.precontact.planner import PlannerStats, plan_space_time
 from capturecli.precontact.postures import PrecontactPosture, precontact_posture
@@ -120,11 +127,12 @@ def _limits_text(v_max: Array, a_max: Array) -> str:
             f"{a_max.min():.3g}-{a_max.max():.3g} rad/s^2")
 
 
-def _impossible(s: Scenario, proof: ArrivalBlocked, v_max: Array, a_max: Array) -> Infeasible:
-    T = s.phases.precontact_end_s
+def _impossible(s: Scenario, proof: ArrivalBlocked, v_max: Array, a_max: Array, t_goal_s: float) -> Infeasible:
+    T = t_goal_s
+    what = "pre-contact posture" if s.precontact.arrival.mode == "rest" else "moving arrival's ride start"
     gap = (f"{proof.distance_m:.4f} m apart" if proof.distance_m >= 0 else f"{-proof.distance_m:.4f} m deep")
     return Infeasible(
-        f"impossible within the acceleration limits: at t = {proof.t_blocked_s:.2f} s the pre-contact posture is "
+        f"impossible within the acceleration limits: at t = {proof.t_blocked_s:.2f} s the {what} is "
         f"blocked ({proof.geom_a} and {proof.geom_b}, {gap}), and so is every configuration from which the arms "
         f"could still arrive there at rest by T = {T:g} s, {proof.window_s:.2f} s later, with "
         f"{_limits_text(v_max, a_max)} (each joint at most {proof.box_rad.min():.3g}-{proof.box_rad.max():.3g} rad "
@@ -135,12 +143,13 @@ def _impossible(s: Scenario, proof: ArrivalBlocked, v_max: Array, a_max: Array) 
 
 
 def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: Deadline,
-              on_step: StepCallback | None = None) -> PathPlan:
-    """RRT-Connect from (q0, 0) to (q_T, T), shortcuts and retiming, re-planned from derived seeds when the
-    result cannot be timed within the acceleration limits. Raises StageFailed (TimedOut on the deadline)."""
+              on_step: StepCallback | None = None, t_goal_s: float | None = None) -> PathPlan:
+    """RRT-Connect from (q0, 0) to (q_T, T) (or t_goal_s: a moving arrival's ride start), shortcuts and retiming,
+    re-planned from derived seeds when the result cannot be timed within the acceleration limits. Raises
+    StageFailed (TimedOut on the deadline)."""
     step = on_step or (lambda _: None)
     cfg, lim = s.precontact, s.robot.limits
-    T = s.phases.precontact_end_s
+    T = s.phases.precontact_end_s if t_goal_s is None else t_goal_s
     v_max, a_max = edges.v_max, edges.a_max
     edges.deadline = deadline.at
     t0, cpu0, checks0 = time.perf_counter(), time.process_time(), edges.checker.checks
@@ -194,7 +203,6 @@ def plan_precontact(s: Scenario, *, timeout_s: float = DEFAULT_TIMEOUT_S, on_ste
     cfg = s.precontact
     T = s.phases.precontact_end_s
     q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
-    lim = s.robot.limits
 
     step("collision model")
     checker = SceneChecker(s)
@@ -203,13 +211,14 @@ def plan_precontact(s: Scenario, *, timeout_s: float = DEFAULT_TIMEOUT_S, on_ste
     step("pre-contact posture")
     posture = precontact_posture(s, load_dual_arm(s.robot), checker, deadline)
     edges = scenario_edge_checker(s, checker)
-    proof = blocked_arrival(checker, edges.lever_arms_T, posture.q_rad, T, edges.v_max, edges.a_max,
-                            np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2))
-    if proof is not None:
-        raise _impossible(s, proof, edges.v_max, edges.a_max)
-
-    step("planning")
-    path = plan_path(s, edges, q0, posture.q_rad, deadline, on_step)
+    if cfg.arrival.mode == "moving":
+        step("planning (moving arrival)")
+        path, arrival = _plan_moving(s, edges, checker, posture, q0, deadline, on_step)
+    else:
+        arrival = None
+        _refuse_blocked(s, checker, edges, posture.q_rad, T)
+        step("planning")
+        path = plan_path(s, edges, q0, posture.q_rad, deadline, on_step)
     trajectory = path.trajectory
 
     step("re-check")
@@ -226,8 +235,97 @@ def plan_precontact(s: Scenario, *, timeout_s: float = DEFAULT_TIMEOUT_S, on_ste
         )
     palms = palm_track(s, samples.q_rad, t)
     summary = _summary(s, posture, path, samples, edges.v_max, edges.a_max, report, checker.policy)
+    if arrival is not None:
+        summary["arrival"] = _arrival_summary(s, arrival, posture, edges)
     plan = PrecontactPlan(t, samples.q_rad, samples.qd_rad_s, samples.qdd_rad_s2, summary)
     return PrecontactResult(plan, trajectory, posture, palms, report, path.stats, path)
+
+
+ARRIVAL_SCAN_SAMPLES = 401  # states of a refused arrival segment scanned for the pair to name
+
+
+def _refuse_blocked(s: Scenario, checker: SceneChecker, edges: EdgeChecker, q_goal: Array, t_goal_s: float) -> None:
+    """Infeasible (with its proof) when arriving at q_goal at rest by t_goal_s is impossible (arrival.py)."""
+    lim = s.robot.limits
+    proof = blocked_arrival(checker, edges.lever_arms_T, q_goal, t_goal_s, edges.v_max, edges.a_max,
+                            np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2))
+    if proof is not None:
+        raise _impossible(s, proof, edges.v_max, edges.a_max, t_goal_s)
+
+
+def _arrival_problem(edges: EdgeChecker, checker: SceneChecker, segment: ArrivalSegment) -> str | None:
+    """Why the arrival segment is refused (the limits, or the first state found not clear), or None if it is within
+    the limits and clear at every instant."""
+    usage = segment.usage(edges.v_max, edges.a_max)
+    if usage > 1.0:
+        qd, qdd = segment.peak_rates()
+        j = int(np.argmax(np.maximum(qd / edges.v_max, qdd / edges.a_max)))
+        return (f"needs {usage:.2f} times the joint limits (joint {j % 6 + 1} of the {ARMS[j // 6]} arm peaks at "
+                f"{qd[j]:.3g} rad/s, limit {edges.v_max[j]:.3g}, and {qdd[j]:.3g} rad/s^2, limit {edges.a_max[j]:.3g})")
+    if edges.arrival_valid(segment):
+        return None
+    for tau in np.linspace(0.0, 1.0, ARRIVAL_SCAN_SAMPLES):
+        q, t = segment.positions(np.array([tau]))[0], segment.t_a_s + tau * segment.dt_s
+        contacts = checker.contacts(q, t)
+        if contacts or not checker.is_clear(q, t):
+            return f"not clear at t = {t:.3f} s: " + ("; ".join(c.describe() for c in contacts[:2])
+                                                     or "a clearance is not kept")
+    return "closer than a clearance between its checked states"
+
+
+def _plan_moving(s: Scenario, edges: EdgeChecker, checker: SceneChecker, posture: PrecontactPosture, q0: Array,
+                 deadline: Deadline, on_step: StepCallback | None) -> tuple[PathPlan, MovingArrival]:
+    """The moving arrival: for each (ride, lead) of precontact.arrival.candidates() in turn, the ride start and its
+    segment (moving_arrival.py), then the plan to the ride start; the first that plans. StageFailed lists why each
+    failed; Infeasible when the only candidate's ride start is provably out of time."""
+    arms = load_dual_arm(s.robot)
+    tried: list[str] = []
+    candidates = s.precontact.arrival.candidates()
+    for ride_s, lead_m, extra_m in candidates:
+        deadline.check("the moving arrival", f"{len(tried)} of {len(candidates)} rides tried")
+        label = f"ride {ride_s:g} s, lead {lead_m:g} m" + (f" (+{extra_m:g} m ahead)" if extra_m else "")
+        try:
+            arrival = moving_arrival(s, arms, checker, posture, ride_s, lead_m, extra_m)
+        except StageFailed as e:
+            tried.append(f"{label}: {e}")
+            continue
+        problem = _arrival_problem(edges, checker, arrival.segment)
+        if problem is not None:
+            tried.append(f"{label}: the ride {problem}")
+            continue
+        seg = arrival.segment
+        try:
+            if len(candidates) == 1:
+                _refuse_blocked(s, checker, edges, seg.q_a_rad, seg.t_a_s)
+            path = plan_path(s, edges, q0, seg.q_a_rad, deadline, on_step, t_goal_s=seg.t_a_s)
+        except TimedOut:
+            raise
+        except StageFailed as e:
+            tried.append(f"{label}: {e}")
+            continue
+        return path._replace(trajectory=ArrivingTrajectory(path.trajectory, seg)), arrival
+    raise StageFailed("no moving arrival could be planned; " + "; ".join(tried)
+                      + ". Set precontact.arrival.ride_s and lead_m, or use mode: rest.")
+
+
+def _arrival_summary(s: Scenario, arrival: MovingArrival, posture: PrecontactPosture, edges: EdgeChecker
+                     ) -> dict[str, Any]:
+    arms = load_dual_arm(s.robot)
+    seg = arrival.segment
+    lin, ang = palm_twist_errors(arms, seg, arrival.palm_twist)
+    return {
+        "mode": "moving",
+        "ride_start_s": seg.t_a_s,
+        "ride_s": seg.dt_s,
+        "q_ride_start_rad": seg.q_a_rad.tolist(),
+        "qd_precontact_rad_s": seg.qd_b_rad_s.tolist(),
+        "lead_m": arrival.lead_m,
+        "palm_twist_at_T": {a: arrival.palm_twist[a].tolist() for a in ARMS},
+        "palm_speed_error_m_s": lin,
+        "palm_angular_speed_error_rad_s": ang,
+        "palm_position_error_m": palm_position_error_m(arms, seg, posture),
+        "limit_usage": seg.usage(edges.v_max, edges.a_max),
+    }
 
 
 def _summary(s: Scenario, posture: PrecontactPosture, path: PathPlan, samples: JointSamples, v_max: Array,
@@ -235,8 +333,14 @@ def _summary(s: Scenario, posture: PrecontactPosture, path: PathPlan, samples: J
     """The artifact's summary: the posture and grasp, clearances, the planner's statistics (JSON values)."""
     cfg = s.precontact
     trajectory, stats = path.trajectory, path.stats
-    dq = np.diff(trajectory.q_rad, axis=0)
-    dt = np.diff(trajectory.t_s)[:, None]
+    rest = trajectory.plan if isinstance(trajectory, ArrivingTrajectory) else trajectory
+    dq = np.diff(rest.q_rad, axis=0)
+    dt = np.diff(rest.t_s)[:, None]
+    speed_bound = float(np.max(PEAK_SPEED_FACTOR * np.abs(dq) / (v_max * dt))) if len(dq) else 0.0
+    acc_bound = float(np.max(PEAK_ACCELERATION_FACTOR * np.abs(dq) / (a_max * dt**2))) if len(dq) else 0.0
+    if isinstance(trajectory, ArrivingTrajectory):  # the arrival segment's exact peaks
+        qd, qdd = trajectory.arrival.peak_rates()
+        speed_bound, acc_bound = max(speed_bound, float(np.max(qd / v_max))), max(acc_bound, float(np.max(qdd / a_max)))
     return {
         "seed": s.seed,
         "t_end_s": float(trajectory.t_s[-1]),
@@ -274,8 +378,8 @@ def _summary(s: Scenario, posture: PrecontactPosture, path: PathPlan, samples: J
         "waypoint_times_s": trajectory.t_s.tolist(),
         "peak_speed_fraction": float(np.max(np.abs(samples.qd_rad_s) / v_max)),
         "peak_acceleration_fraction": float(np.max(np.abs(samples.qdd_rad_s2) / a_max)),
-        "peak_speed_bound_fraction": float(np.max(PEAK_SPEED_FACTOR * np.abs(dq) / (v_max * dt))),
-        "peak_acceleration_bound_fraction": float(np.max(PEAK_ACCELERATION_FACTOR * np.abs(dq) / (a_max * dt**2))),
+        "peak_speed_bound_fraction": speed_bound,
+        "peak_acceleration_bound_fraction": acc_bound,
     }
 
 

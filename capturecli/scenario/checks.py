@@ -29,6 +29,7 @@ def check_scenario(s: Scenario) -> None:
     problems += _postcontact_limits(s)
     problems += _contact_schedule(s)
     problems += _world_keeps_object_on_platform(s)
+    problems += _moving_arrival(s)
     problems += precontact_work_problems(s)
     if not problems:  # the estimate needs a consistent timing
         problems += budget_problems(s)
@@ -191,6 +192,23 @@ def _contact_schedule(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
                     f"({c.approach_duration_s} s)"))
     return out
 
+
+
+def _moving_arrival(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
+    """A moving arrival's ride fits in pre-contact, and is planned for the predicted object only."""
+    out: list[tuple[tuple[str | int, ...], str]] = []
+    cfg = s.precontact
+    longest = max(c[0] for c in cfg.arrival.candidates())
+    if cfg.arrival.mode == "moving" and longest >= s.phases.precontact_end_s:
+        out.append((("precontact", "arrival", "ride_s"),
+                    f"the moving arrival's ride (up to {longest:g} s) must end at T and start after t = 0, but "
+                    f"pre-contact lasts {s.phases.precontact_end_s:g} s"))
+    if cfg.arrival.mode == "moving" and s.senses_object:
+        out.append((("precontact", "arrival", "mode"),
+                    "a moving arrival is planned for the predicted object only: the closed loop's re-targeting and "
+                    "re-planning on a sensed object (sensing.object_pose with estimation) arrive at rest; use "
+                    "mode: rest with a sensed object"))
+    return out
 
 
 def _world_keeps_object_on_platform(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:

@@ -13,7 +13,7 @@ planner_range bound how finely one motion can be cut (at most the travel of a mo
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import Field
 
@@ -25,6 +25,32 @@ if TYPE_CHECKING:
 Fraction = Annotated[float, Field(gt=0.0, le=1.0)]
 
 IK_SOLVES_MAX = 2_048
+RIDE_LADDER_S = (0.5, 0.8, 1.2, 1.6, 2.0)  # a moving arrival's rides tried when ride_s is not given
+LEAD_LADDER_M = (0.03, 0.1, 0.2)  # and its leads
+FRONT_EXTRA_LADDER_M = (0.0, 0.1)  # and the extra leads of a palm ahead of the object
+
+
+class ArrivalConfig(Model):
+    """How the plan arrives at the pre-contact posture at T (precontact/moving_arrival.py)."""
+
+    mode: Literal["rest", "moving"] = Field(
+        default="rest", description="rest: the arms stop at T (the paper's plans); moving: the last ride_s takes "
+        "both palms from rest to moving with the object, so the plan ends at the standoff pose and velocity")
+    ride_s: Annotated[float, Field(gt=0.0, le=5.0)] | None = Field(
+        default=None, description="moving: the arrival segment's duration (s, 0-5), ending at T; null: the first of "
+        "0.5, 0.8, 1.2, 1.6, 2 s (with each lead) that plans")
+    lead_m: Annotated[float, Field(ge=0.0, le=0.5)] | None = Field(
+        default=None, description="moving: how much further out along its face's normal each palm starts the ride "
+        "than the lead that keeps the palm ahead of the object off its face (m, 0-0.5); null: 0.03, 0.1 or 0.2 m, "
+        "with 0 or 0.1 m more for a palm ahead of the object, the first that plans")
+
+    def candidates(self) -> list[tuple[float, float, float]]:
+        """The (ride_s, lead_m, front_extra_m) a moving arrival tries, in order: front_extra_m is more lead for a palm
+        ahead of the object (one the object moves towards), tried only when lead_m is not given."""
+        rides = RIDE_LADDER_S if self.ride_s is None else (self.ride_s,)
+        leads = LEAD_LADDER_M if self.lead_m is None else (self.lead_m,)
+        extras = FRONT_EXTRA_LADDER_M if self.lead_m is None else (0.0,)
+        return [(r, lead, x) for r in rides for lead in leads for x in extras]
 
 
 class PrecontactConfig(Model):
@@ -66,6 +92,7 @@ class PrecontactConfig(Model):
         default=1000.0, description="rate of the independent collision and clearance re-check of the result "
         "(Hz, 10-10000)"
     )
+    arrival: ArrivalConfig = Field(default_factory=ArrivalConfig)
 
 
 def precontact_work_problems(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:

@@ -1,0 +1,146 @@
+"""Arriving moving (issue 11): the plan ends at T with both palms at their standoff placements *and moving with
+the object*, so that a fast object is met, not waited for.
+
+With `precontact.arrival.mode: moving` the planner plans, rest to rest as ever, to the ride start
+(q_r, t_r = T - ride_s): each palm at its grasp placement (the pre-contact posture's roll) on the object as it
+will be at t_r, further out along its face's outward normal by a lead. The last ride_s is then one quintic
+Hermite segment (arrival_law.py) from q_r at rest to the pre-contact posture q_T with the joint velocity
+qd_T = J(q_T)^-1 V_palm, V_palm the object's twist at each palm (world axes at the palm origin; J the palm's
+6x6 local-world-aligned Jacobian).
+
+The lead: a palm that starts at rest trails an object moving at v. Along the object's motion, to first order
+(the palm's Cartesian path is the image of the joint-space segment), the palm's offset from its placement on
+the object is (1 - b) c + v ride_s g(tau), g = b + h - tau <= 0 (min -0.198 at tau = 1/3), c its lead: for the
+palm ahead of the object (its outward normal along v) the gap to the face closes unless
+c >= kappa v_n ride_s, v_n = max(v . n_out, 0), kappa = max (-g / (1 - b)) = 2/5: -g = tau (1 - tau)^3 (3 tau + 1)
+and 1 - b = (1 - tau)^3 (6 tau^2 + 3 tau + 1), so -g / (1 - b) = tau (3 tau + 1) / (6 tau^2 + 3 tau + 1), which
+rises to 2/5 at tau = 1. Each palm's lead is that plus `lead_m`, which also frees the trailing palm's ride start
+from the object's wake earlier (the ladder of precontact.arrival tries more for the palm ahead too). The segment
+itself is checked like every motion (limits exactly, clearance at every instant: edges.py); when ride_s or lead_m
+is not given, plan.py tries the ladder of ArrivalConfig.candidates() and keeps the first that plans.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+
+from capturecli.errors import StageFailed
+from capturecli.precontact.arrival_law import ArrivalSegment
+from capturecli.precontact.collision import SceneChecker
+from capturecli.precontact.postures import PrecontactPosture, closest_turn, object_placement_at
+from capturecli.robot.grasp import palm_in_object
+from capturecli.robot.ik import solve_palm_ik
+from capturecli.robot.mjcf import ARMS
+from capturecli.robot.model import DualArm, palm_jacobian, palm_placement
+from capturecli.scenario.env import object_twist_riding
+from capturecli.spatial import Array
+
+if TYPE_CHECKING:
+    from capturecli.scenario.models import Scenario
+
+KAPPA = 2.0 / 5.0  # max over tau of -g / (1 - b): the lead per unit of v_n ride_s (module docstring)
+CONTINUATION_STEPS = 4  # IK from q_T to the ride start in this many steps of the object's motion
+MIN_SINGULAR_VALUE = 1e-3  # a palm Jacobian at q_T worse than this cannot give the joint velocity
+
+
+class MovingArrival(NamedTuple):
+    """The arrival segment, each palm's lead (m) and the palm twists it ends with (world, [v; w])."""
+
+    segment: ArrivalSegment
+    lead_m: dict[str, float]
+    palm_twist: dict[str, Array]
+
+
+def palm_riding_twist(s: Scenario, t_s: float, p_world_palm_m: Array) -> Array:
+    """[v; w] (6,) of a point riding the object at t_s, at the world point p_world_palm_m (world axes)."""
+    v, w = (a[0] for a in object_twist_riding(s, t_s))
+    p_o = object_placement_at(s, t_s).translation
+    return np.r_[v + np.cross(w, np.asarray(p_world_palm_m) - p_o), w]
+
+
+def arrival_joint_velocity(arms: DualArm, q_rad: Array, palm_twist: dict[str, Array]) -> Array:
+    """qd (12,) rad/s at q_rad that gives each palm its twist (world axes at the palm origin)."""
+    qd = np.zeros(arms.nq)
+    for arm in ARMS:
+        J = palm_jacobian(arms, arms.new_data(), q_rad, arm, "local_world_aligned")
+        sigma = np.linalg.svd(J, compute_uv=False)[-1]
+        if sigma < MIN_SINGULAR_VALUE:
+            raise StageFailed(f"the {arm} arm's pre-contact posture is singular (smallest singular value of its palm "
+                              f"Jacobian {sigma:.2g}): it cannot move its palm with the object; use "
+                              "precontact.arrival.mode: rest or another posture")
+        qd[arms.q_slice[arm]] = np.linalg.solve(J, palm_twist[arm])
+    return qd
+
+
+def palm_leads_m(s: Scenario, ride_s: float, lead_m: float, front_extra_m: float = 0.0) -> dict[str, float]:
+    """Each palm's lead at the ride start (m): lead_m, and for a palm ahead of the object (v_n > 0) KAPPA v_n ride_s
+    plus front_extra_m more (module docstring)."""
+    T = s.phases.precontact_end_s
+    R_w_o = object_placement_at(s, T).rotation
+    v = object_twist_riding(s, T).v_world_m_s[0]
+    out = {}
+    for arm in ARMS:
+        n_out = -R_w_o @ palm_in_object(s, arm, 0.0).rotation[:, 2]  # palm z is the inward normal
+        v_n = max(float(v @ n_out), 0.0)
+        out[arm] = lead_m + (KAPPA * v_n * ride_s + front_extra_m if v_n > 0.0 else 0.0)
+    return out
+
+
+def moving_arrival(s: Scenario, arms: DualArm, checker: SceneChecker, posture: PrecontactPosture, ride_s: float,
+                   lead_m: float, front_extra_m: float = 0.0) -> MovingArrival:
+    """The ride start and the arrival segment of ride_s (s) to `posture`, the palms' extra lead lead_m (m) (module
+    docstring). Raises StageFailed when a palm cannot reach its ride start, the ride start is in collision, or a
+    posture is singular."""
+    lim = s.robot.limits
+    T = s.phases.precontact_end_s
+    t_r = T - ride_s
+    leads = palm_leads_m(s, ride_s, lead_m, front_extra_m)
+    twists = {arm: palm_riding_twist(s, T, posture.grasps[arm].T_world_palm.translation) for arm in ARMS}
+    qd_T = arrival_joint_velocity(arms, posture.q_rad, twists)
+    lo, hi = np.asarray(lim.position_min_rad), np.asarray(lim.position_max_rad)
+    q = posture.q_rad.copy()
+    for arm in ARMS:
+        roll = posture.grasps[arm].roll_rad
+        for k in range(1, CONTINUATION_STEPS + 1):  # follow the object back to t_r, the lead growing with it
+            f = k / CONTINUATION_STEPS
+            target = object_placement_at(s, T - f * ride_s) * palm_in_object(
+                s, arm, s.contact.standoff_m + f * leads[arm], roll)
+            r = solve_palm_ik(arms, arm, target, q, lim, tol=1e-9)
+            if not r.converged:
+                where = np.round(target.translation, 3).tolist()
+                raise StageFailed(
+                    f"the moving arrival's ride start is out of the {arm} arm's reach: its palm target {where} m at "
+                    f"t = {T - f * ride_s:.3g} s (the object {ride_s:g} s before T, lead {leads[arm]:.3g} m) "
+                    f"has no IK solution near the pre-contact posture (pose error {r.error:.3g})")
+            q = r.q_rad
+        sl = arms.q_slice[arm]
+        q[sl] = closest_turn(q[sl], posture.q_rad[sl], lo, hi)
+    if not checker.is_clear(q, t_r):
+        worst = checker.contacts(q, t_r)
+        raise StageFailed(
+            f"the moving arrival's ride start (t = {t_r:.3g} s, {ride_s:g} s before T) is in collision or too "
+            "close: " + ("; ".join(c.describe() for c in worst[:3]) or "a clearance is not kept")
+            )
+    segment = ArrivalSegment(float(t_r), q, float(T), posture.q_rad.copy(), qd_T)
+    return MovingArrival(segment, leads, twists)
+
+
+def palm_twist_errors(arms: DualArm, segment: ArrivalSegment, palm_twist: dict[str, Array]) -> tuple[float, float]:
+    """The largest differences between a palm's twist at the segment's end and its target: linear (m/s) and
+    angular (rad/s)."""
+    data = arms.new_data()
+    lin = ang = 0.0
+    for arm in ARMS:
+        J = palm_jacobian(arms, data, segment.q_b_rad, arm, "local_world_aligned")
+        e = J @ segment.qd_b_rad_s[arms.q_slice[arm]] - palm_twist[arm]
+        lin, ang = max(lin, float(np.linalg.norm(e[:3]))), max(ang, float(np.linalg.norm(e[3:])))
+    return lin, ang
+
+
+def palm_position_error_m(arms: DualArm, segment: ArrivalSegment, posture: PrecontactPosture) -> float:
+    """The largest distance (m) between a palm at the segment's end and its pre-contact placement."""
+    data = arms.new_data()
+    return max(float(np.linalg.norm(palm_placement(arms, data, segment.q_b_rad, arm).translation
+                                    - posture.grasps[arm].T_world_palm.translation)) for arm in ARMS)

@@ -1,0 +1,147 @@
+"""The moving arrival (issue 11): its time law against finite differences, dense sampling and closed forms, and a
+plan that ends at the pre-contact pose *and* the object's velocity, within the limits, re-checked at 1 kHz."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from capturecli.errors import BadInput
+from capturecli.precontact.arrival_law import (
+    ArrivalSegment,
+    cumulative_abs_h_rate,
+    hermite_end_velocity,
+)
+from capturecli.precontact.moving_arrival import KAPPA
+from capturecli.precontact.plan import plan_precontact
+from capturecli.robot.mjcf import ARMS
+from capturecli.robot.model import load_dual_arm, palm_placement
+from capturecli.scenario import load_scenario, scenario_from_text
+from capturecli.scenario.env import object_twist_riding
+from capturecli.yamlio import to_yaml
+from tests.helpers import SCENARIOS
+
+FAST = SCENARIOS / "fast_fig7_12kg_040.yaml"
+
+
+def _segments(n: int, seed: int = 0) -> list[ArrivalSegment]:
+    rng = np.random.default_rng(seed)
+    return [ArrivalSegment(float(t), rng.uniform(-2, 2, 12), float(t) + float(rng.uniform(0.2, 2.0)),
+                           rng.uniform(-2, 2, 12), rng.uniform(-1.5, 1.5, 12))
+            for t in rng.uniform(0, 5, n)]
+
+
+def test_the_segment_leaves_at_rest_and_arrives_at_the_target_pose_and_velocity() -> None:
+    for seg in _segments(20):
+        q, qd, qdd = seg.sample(np.array([seg.t_a_s, seg.t_b_s]))[1:]
+        np.testing.assert_allclose(q[0], seg.q_a_rad, atol=1e-12)
+        np.testing.assert_allclose(q[1], seg.q_b_rad, atol=1e-12)
+        np.testing.assert_allclose(qd[0], 0.0, atol=1e-12)
+        np.testing.assert_allclose(qd[1], seg.qd_b_rad_s, atol=1e-12)
+        np.testing.assert_allclose(qdd, 0.0, atol=1e-9)
+
+
+def test_rates_are_the_derivatives_of_the_positions() -> None:
+    seg = _segments(1, seed=3)[0]
+    t = np.linspace(seg.t_a_s + 0.01, seg.t_b_s - 0.01, 50)
+    h = 1e-6
+    plus, minus, mid = seg.sample(t + h), seg.sample(t - h), seg.sample(t)
+    np.testing.assert_allclose((plus.q_rad - minus.q_rad) / (2 * h), mid.qd_rad_s, atol=1e-6)
+    np.testing.assert_allclose((plus.qd_rad_s - minus.qd_rad_s) / (2 * h), mid.qdd_rad_s2, atol=1e-5)
+
+
+def test_the_end_velocity_basis_and_its_cumulative_absolute_rate() -> None:
+    u = np.linspace(0.0, 1.0, 200_001)
+    h = hermite_end_velocity(u)
+    dh = np.gradient(h, u)
+    assert abs(h[0]) < 1e-15 and abs(h[-1]) < 1e-15 and abs(dh[-1] - 1.0) < 1e-4 and abs(dh[0]) < 1e-4
+    H = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(h)))])  # the total variation, numerically
+    np.testing.assert_allclose(cumulative_abs_h_rate(u), H, atol=1e-9)
+    assert cumulative_abs_h_rate(1.0) == pytest.approx(96.0 / 243.0, abs=1e-15)
+
+
+def test_kappa_is_the_lead_a_palm_ahead_needs() -> None:
+    u = np.linspace(1e-6, 0.99, 400_001)  # (-g / (1 - b) is 0/0 at 1: rounding, not the function, beyond)
+    b = 10 * u**3 - 15 * u**4 + 6 * u**5
+    g = b + hermite_end_velocity(u) - u
+    ratio = -g / (1 - b)
+    np.testing.assert_allclose(ratio, u * (3 * u + 1) / (6 * u**2 + 3 * u + 1), rtol=1e-7)  # the factored form
+    assert np.all(np.diff(ratio) > 0) and ratio[-1] == pytest.approx(KAPPA, abs=1e-2) and ratio.max() < KAPPA
+    assert np.min((1 - b) * KAPPA + g) >= 0.0  # with that lead the palm never closes on the face
+
+
+def test_exact_peak_rates_match_dense_sampling() -> None:
+    for seg in _segments(30, seed=1):
+        t = np.linspace(seg.t_a_s, seg.t_b_s, 100_001)
+        dense = seg.sample(t)
+        qd, qdd = seg.peak_rates()
+        dense_qd, dense_qdd = np.abs(dense.qd_rad_s).max(axis=0), np.abs(dense.qdd_rad_s2).max(axis=0)
+        np.testing.assert_allclose(qd, dense_qd, rtol=1e-6, atol=1e-9)
+        np.testing.assert_allclose(qdd, dense_qdd, rtol=1e-6, atol=1e-9)
+
+
+def test_the_travel_bound_holds_on_every_stretch() -> None:
+    rng = np.random.default_rng(7)
+    for seg in _segments(20, seed=2):
+        for _ in range(10):
+            u0, u1 = np.sort(rng.uniform(0, 1, 2))
+            q = seg.positions(np.linspace(u0, u1, 5_001))
+            travel = np.abs(np.diff(q, axis=0)).sum(axis=0)
+            bound = seg.travel_rad * (seg.bound_progress(u1) - seg.bound_progress(u0))
+            assert np.all(travel <= bound + 1e-12)
+
+
+@pytest.fixture(scope="module")
+def fast_plan():
+    s = load_scenario(FAST)
+    return s, plan_precontact(s, timeout_s=60.0)
+
+
+def test_the_plan_ends_at_the_standoff_pose_moving_with_the_object(fast_plan) -> None:
+    s, r = fast_plan
+    T = s.phases.precontact_end_s
+    arms = load_dual_arm(s.robot)
+    data = arms.new_data()
+    h = 1e-5
+    q = r.trajectory.sample(np.array([T - h, T])).q_rad
+    v_box = object_twist_riding(s, T).v_world_m_s[0]
+    for arm in ARMS:
+        p0, p1 = (palm_placement(arms, data, qk, arm).translation for qk in q)
+        np.testing.assert_allclose((p1 - p0) / h, v_box, atol=1e-3)  # finite differences of the palm's position
+        np.testing.assert_allclose(p1, r.posture.grasps[arm].T_world_palm.translation, atol=1e-9)
+    assert np.linalg.norm(v_box) == pytest.approx(0.4)
+    arrival = r.plan.summary["arrival"]
+    assert arrival["palm_speed_error_m_s"] < 1e-9 and arrival["palm_position_error_m"] < 1e-9
+    assert arrival["ride_start_s"] < T and r.plan.summary["t_end_s"] == T
+
+
+def test_the_moving_plan_keeps_the_limits_and_the_clearances(fast_plan) -> None:
+    s, r = fast_plan
+    lim = s.robot.limits
+    v, a = np.tile(lim.velocity_max_rad_s, 2), np.tile(lim.acceleration_max_rad_s2, 2)
+    t = np.linspace(0.0, s.phases.precontact_end_s, 20_001)
+    dense = r.trajectory.sample(t)
+    assert np.all(np.abs(dense.qd_rad_s) <= v * (1 + 1e-9)) and np.all(np.abs(dense.qdd_rad_s2) <= a * (1 + 1e-9))
+    # at rest at the ride start, as the rest-to-rest plan before it ends, and continuous through it
+    t_r = r.plan.summary["arrival"]["ride_start_s"]
+    around = r.trajectory.sample(np.array([t_r - 1e-7, t_r, t_r + 1e-7]))
+    np.testing.assert_allclose(around.qd_rad_s, 0.0, atol=1e-5)
+    assert r.recheck.ok and r.recheck.collisions == 0 and r.recheck.below_clearance == 0
+    assert r.plan.summary["peak_acceleration_bound_fraction"] <= 1.0
+    np.testing.assert_allclose(r.plan.qd_rad_s[-1], r.plan.summary["arrival"]["qd_precontact_rad_s"], atol=1e-12)
+
+
+def _refusal(edit) -> str:
+    with pytest.raises(BadInput) as e:
+        scenario_from_text(edit(to_yaml(load_scenario(FAST))), "fast.yaml")
+    return str(e.value)
+
+
+def test_bad_arrivals_are_refused_with_the_field_named() -> None:
+    msg = _refusal(lambda y: y.replace("ride_s: null", "ride_s: 12.0"))
+    assert "precontact.arrival.ride_s" in msg and "fast.yaml" in msg and "less than or equal to 5" in msg
+    msg = _refusal(lambda y: y.replace("ride_s: null", "ride_s: 4.5").replace("precontact_end_s: 10.0",
+                                                                                 "precontact_end_s: 4.0"))
+    assert "precontact.arrival.ride_s" in msg and "must end at T" in msg
+    msg = _refusal(lambda y: y.replace("mode: moving", "mode: flying"))
+    assert "precontact.arrival.mode" in msg and "moving" in msg
