@@ -2,22 +2,25 @@
 the object*, so that a fast object is met, not waited for.
 
 With `precontact.arrival.mode: moving` the planner plans, rest to rest as ever, to the ride start
-(q_r, t_r = T - ride_s): each palm at its grasp placement (the pre-contact posture's roll) on the object as it
-will be at t_r, further out along its face's outward normal by a lead. The last ride_s is then one quintic
-Hermite segment (arrival_law.py) from q_r at rest to the pre-contact posture q_T with the joint velocity
-qd_T = J(q_T)^-1 V_palm, V_palm the object's twist at each palm (world axes at the palm origin; J the palm's
-6x6 local-world-aligned Jacobian).
+(q_r, t_r = T - ride_s), from which the last ride_s is one quintic Hermite segment (arrival_law.py) to the
+pre-contact posture q_T with the joint velocity qd_T = J(q_T)^-1 V_palm, V_palm the object's twist at each palm
+(world axes at the palm origin; J the palm's 6x6 local-world-aligned Jacobian).
 
-The lead: a palm that starts at rest trails an object moving at v. Along the object's motion, to first order
-(the palm's Cartesian path is the image of the joint-space segment), the palm's offset from its placement on
-the object is (1 - b) c + v ride_s g(tau), g = b + h - tau <= 0 (min -0.198 at tau = 1/3), c its lead: for the
-palm ahead of the object (its outward normal along v) the gap to the face closes unless
-c >= kappa v_n ride_s, v_n = max(v . n_out, 0), kappa = max (-g / (1 - b)) = 2/5: -g = tau (1 - tau)^3 (3 tau + 1)
-and 1 - b = (1 - tau)^3 (6 tau^2 + 3 tau + 1), so -g / (1 - b) = tau (3 tau + 1) / (6 tau^2 + 3 tau + 1), which
-rises to 2/5 at tau = 1. Each palm's lead is that plus `lead_m`, which also frees the trailing palm's ride start
-from the object's wake earlier (the ladder of precontact.arrival tries more for the palm ahead too). The segment
-itself is checked like every motion (limits exactly, clearance at every instant: edges.py); when ride_s or lead_m
-is not given, plan.py tries the ladder of ArrivalConfig.candidates() and keeps the first that plans.
+Where each palm starts: at its grasp placement (the posture's roll) on the object as it will be at
+T - alpha ride_s, further out along its face's outward normal by lead_m, reached by IK from q_T. To first order
+(the palm's Cartesian path is the image of the joint-space segment) the palm then travels alpha v ride_s while the
+object travels v ride_s, and along the object's velocity v its gap to the face is, with u the fraction of the ride,
+  - alpha = 1/2, a palm the object moves towards or along (v . n_out >= 0): standoff + v_n ride_s k(u),
+    k = 1/2 - u + b/2 + h = (1 - u)^3 (1 + u) / 2 >= 0, and the joints' accelerations peak at 6 u (1 - u) w / dt^2,
+    1.5 |w| / dt^2 (the least of any alpha; 3.94 for alpha = 1);
+  - alpha = 1, a palm the object moves away from (v . n_out < 0, the trailing face): standoff - |v_n| ride_s g(u),
+    g = b + h - u = -u (1 - u)^3 (3 u + 1) <= 0: it trails the object, its gap only grows. With alpha = 1/2 it
+    would start v ride_s / 2 inside the object.
+So neither palm closes on its face during the ride. lead_m also frees the trailing palm's ride start from the
+object's wake earlier, and more lead (front_extra_m) gives the palm the object moves towards more room to reach its
+ride start ahead of it. The segment itself is checked like every motion (limits exactly, clearance at every
+instant: edges.py); when ride_s or lead_m is not given, plan.py tries the ladder of ArrivalConfig.candidates()
+and keeps the first that plans.
 """
 
 from __future__ import annotations
@@ -40,15 +43,18 @@ from capturecli.spatial import Array
 if TYPE_CHECKING:
     from capturecli.scenario.models import Scenario
 
-KAPPA = 2.0 / 5.0  # max over tau of -g / (1 - b): the lead per unit of v_n ride_s (module docstring)
+LEADING_FRACTION = 0.5  # alpha of a palm the object moves towards or along (module docstring)
+TRAILING_FRACTION = 1.0  # alpha of a palm the object moves away from
 CONTINUATION_STEPS = 4  # IK from q_T to the ride start in this many steps of the object's motion
 MIN_SINGULAR_VALUE = 1e-3  # a palm Jacobian at q_T worse than this cannot give the joint velocity
 
 
 class MovingArrival(NamedTuple):
-    """The arrival segment, each palm's lead (m) and the palm twists it ends with (world, [v; w])."""
+    """The arrival segment, each palm's travel fraction alpha, the lead (m) and the palm twists it ends with (world,
+    [v; w])."""
 
     segment: ArrivalSegment
+    travel_fraction: dict[str, float]
     lead_m: dict[str, float]
     palm_twist: dict[str, Array]
 
@@ -74,45 +80,46 @@ def arrival_joint_velocity(arms: DualArm, q_rad: Array, palm_twist: dict[str, Ar
     return qd
 
 
-def palm_leads_m(s: Scenario, ride_s: float, lead_m: float, front_extra_m: float = 0.0) -> dict[str, float]:
-    """Each palm's lead at the ride start (m): lead_m, and for a palm ahead of the object (v_n > 0) KAPPA v_n ride_s
-    plus front_extra_m more (module docstring)."""
+def approach_speeds_m_s(s: Scenario) -> dict[str, float]:
+    """v_n = v . n_out (m/s) at T per palm: > 0 the object moves towards the palm, < 0 away from it."""
     T = s.phases.precontact_end_s
     R_w_o = object_placement_at(s, T).rotation
     v = object_twist_riding(s, T).v_world_m_s[0]
-    out = {}
-    for arm in ARMS:
-        n_out = -R_w_o @ palm_in_object(s, arm, 0.0).rotation[:, 2]  # palm z is the inward normal
-        v_n = max(float(v @ n_out), 0.0)
-        out[arm] = lead_m + (KAPPA * v_n * ride_s + front_extra_m if v_n > 0.0 else 0.0)
-    return out
+    return {arm: float(v @ (-R_w_o @ palm_in_object(s, arm, 0.0).rotation[:, 2])) for arm in ARMS}  # z: inward
+
+
+def travel_fractions(s: Scenario) -> dict[str, float]:
+    """Each palm's alpha: the fraction of the object's travel over the ride that the palm travels (module docstring)."""
+    return {arm: TRAILING_FRACTION if v_n < -1e-9 else LEADING_FRACTION for arm, v_n in approach_speeds_m_s(s).items()}
 
 
 def moving_arrival(s: Scenario, arms: DualArm, checker: SceneChecker, posture: PrecontactPosture, ride_s: float,
                    lead_m: float, front_extra_m: float = 0.0) -> MovingArrival:
-    """The ride start and the arrival segment of ride_s (s) to `posture`, the palms' extra lead lead_m (m) (module
-    docstring). Raises StageFailed when a palm cannot reach its ride start, the ride start is in collision, or a
-    posture is singular."""
+    """The ride start and the arrival segment of ride_s (s) to `posture`, each palm lead_m (m) further out, a palm the
+    object moves towards front_extra_m more (module docstring). Raises StageFailed when a palm cannot reach its ride
+    start, the ride start is in collision, or a posture is singular."""
     lim = s.robot.limits
     T = s.phases.precontact_end_s
     t_r = T - ride_s
-    leads = palm_leads_m(s, ride_s, lead_m, front_extra_m)
+    alpha = travel_fractions(s)
+    leads = {arm: lead_m + (front_extra_m if v_n > 1e-9 else 0.0) for arm, v_n in approach_speeds_m_s(s).items()}
     twists = {arm: palm_riding_twist(s, T, posture.grasps[arm].T_world_palm.translation) for arm in ARMS}
     qd_T = arrival_joint_velocity(arms, posture.q_rad, twists)
     lo, hi = np.asarray(lim.position_min_rad), np.asarray(lim.position_max_rad)
     q = posture.q_rad.copy()
     for arm in ARMS:
         roll = posture.grasps[arm].roll_rad
-        for k in range(1, CONTINUATION_STEPS + 1):  # follow the object back to t_r, the lead growing with it
+        for k in range(1, CONTINUATION_STEPS + 1):  # follow the object back, the lead growing with it
             f = k / CONTINUATION_STEPS
-            target = object_placement_at(s, T - f * ride_s) * palm_in_object(
-                s, arm, s.contact.standoff_m + f * leads[arm], roll)
+            t_target = T - f * alpha[arm] * ride_s
+            target = object_placement_at(s, t_target) * palm_in_object(s, arm, s.contact.standoff_m + f * leads[arm],
+                                                                          roll)
             r = solve_palm_ik(arms, arm, target, q, lim, tol=1e-9)
             if not r.converged:
                 where = np.round(target.translation, 3).tolist()
                 raise StageFailed(
                     f"the moving arrival's ride start is out of the {arm} arm's reach: its palm target {where} m at "
-                    f"t = {T - f * ride_s:.3g} s (the object {ride_s:g} s before T, lead {leads[arm]:.3g} m) "
+                    f"t = {t_r:.3g} s (its placement on the object at t = {t_target:.3g} s, lead {leads[arm]:g} m) "
                     f"has no IK solution near the pre-contact posture (pose error {r.error:.3g})")
             q = r.q_rad
         sl = arms.q_slice[arm]
@@ -124,7 +131,7 @@ def moving_arrival(s: Scenario, arms: DualArm, checker: SceneChecker, posture: P
             "close: " + ("; ".join(c.describe() for c in worst[:3]) or "a clearance is not kept")
             )
     segment = ArrivalSegment(float(t_r), q, float(T), posture.q_rad.copy(), qd_T)
-    return MovingArrival(segment, leads, twists)
+    return MovingArrival(segment, alpha, leads, twists)
 
 
 def palm_twist_errors(arms: DualArm, segment: ArrivalSegment, palm_twist: dict[str, Array]) -> tuple[float, float]:

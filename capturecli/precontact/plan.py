@@ -32,6 +32,7 @@ from capturecli.precontact.deadline import DEFAULT_TIMEOUT_S, Deadline, TimedOut
 from capturecli.precontact.edges import EdgeChecker, scenario_edge_checker
 from capturecli.precontact.moving_arrival import (
     MovingArrival,
+    approach_speeds_m_s,
     moving_arrival,
     palm_position_error_m,
     palm_twist_errors,
@@ -281,6 +282,8 @@ def _plan_moving(s: Scenario, edges: EdgeChecker, checker: SceneChecker, posture
     arms = load_dual_arm(s.robot)
     tried: list[str] = []
     candidates = s.precontact.arrival.candidates()
+    if max(approach_speeds_m_s(s).values()) <= 1e-9:  # no palm the object moves towards: no extra lead to try
+        candidates = [c for c in candidates if c[2] == 0.0]
     for ride_s, lead_m, extra_m in candidates:
         deadline.check("the moving arrival", f"{len(tried)} of {len(candidates)} rides tried")
         label = f"ride {ride_s:g} s, lead {lead_m:g} m" + (f" (+{extra_m:g} m ahead)" if extra_m else "")
@@ -316,10 +319,11 @@ def _arrival_summary(s: Scenario, arrival: MovingArrival, posture: PrecontactPos
     return {
         "mode": "moving",
         "ride_start_s": seg.t_a_s,
-        "ride_s": seg.dt_s,
+        "ride_s": round(seg.dt_s, 9),
         "q_ride_start_rad": seg.q_a_rad.tolist(),
         "qd_precontact_rad_s": seg.qd_b_rad_s.tolist(),
         "lead_m": arrival.lead_m,
+        "travel_fraction": arrival.travel_fraction,
         "palm_twist_at_T": {a: arrival.palm_twist[a].tolist() for a in ARMS},
         "palm_speed_error_m_s": lin,
         "palm_angular_speed_error_rad_s": ang,

@@ -27,7 +27,7 @@ Fraction = Annotated[float, Field(gt=0.0, le=1.0)]
 IK_SOLVES_MAX = 2_048
 RIDE_LADDER_S = (0.5, 0.8, 1.2, 1.6, 2.0)  # a moving arrival's rides tried when ride_s is not given
 LEAD_LADDER_M = (0.03, 0.1, 0.2)  # and its leads
-FRONT_EXTRA_LADDER_M = (0.0, 0.1)  # and the extra leads of a palm ahead of the object
+FRONT_EXTRA_LADDER_M = (0.0, 0.1)  # and the extra leads of a palm the object moves towards
 
 
 class ArrivalConfig(Model):
@@ -41,12 +41,12 @@ class ArrivalConfig(Model):
         "0.5, 0.8, 1.2, 1.6, 2 s (with each lead) that plans")
     lead_m: Annotated[float, Field(ge=0.0, le=0.5)] | None = Field(
         default=None, description="moving: how much further out along its face's normal each palm starts the ride "
-        "than the lead that keeps the palm ahead of the object off its face (m, 0-0.5); null: 0.03, 0.1 or 0.2 m, "
-        "with 0 or 0.1 m more for a palm ahead of the object, the first that plans")
+        "than its placement on the object (m, 0-0.5); null: 0.03, 0.1 or 0.2 m, with 0 or 0.1 m more for a palm the "
+        "object moves towards, the first that plans")
 
     def candidates(self) -> list[tuple[float, float, float]]:
         """The (ride_s, lead_m, front_extra_m) a moving arrival tries, in order: front_extra_m is more lead for a palm
-        ahead of the object (one the object moves towards), tried only when lead_m is not given."""
+        the object moves towards (tried only when lead_m is not given, and only if there is such a palm)."""
         rides = RIDE_LADDER_S if self.ride_s is None else (self.ride_s,)
         leads = LEAD_LADDER_M if self.lead_m is None else (self.lead_m,)
         extras = FRONT_EXTRA_LADDER_M if self.lead_m is None else (0.0,)

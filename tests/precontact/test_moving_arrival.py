@@ -12,7 +12,7 @@ from capturecli.precontact.arrival_law import (
     cumulative_abs_h_rate,
     hermite_end_velocity,
 )
-from capturecli.precontact.moving_arrival import KAPPA
+from capturecli.precontact.moving_arrival import LEADING_FRACTION, TRAILING_FRACTION
 from capturecli.precontact.plan import plan_precontact
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import load_dual_arm, palm_placement
@@ -60,14 +60,25 @@ def test_the_end_velocity_basis_and_its_cumulative_absolute_rate() -> None:
     assert cumulative_abs_h_rate(1.0) == pytest.approx(96.0 / 243.0, abs=1e-15)
 
 
-def test_kappa_is_the_lead_a_palm_ahead_needs() -> None:
-    u = np.linspace(1e-6, 0.99, 400_001)  # (-g / (1 - b) is 0/0 at 1: rounding, not the function, beyond)
-    b = 10 * u**3 - 15 * u**4 + 6 * u**5
-    g = b + hermite_end_velocity(u) - u
-    ratio = -g / (1 - b)
-    np.testing.assert_allclose(ratio, u * (3 * u + 1) / (6 * u**2 + 3 * u + 1), rtol=1e-7)  # the factored form
-    assert np.all(np.diff(ratio) > 0) and ratio[-1] == pytest.approx(KAPPA, abs=1e-2) and ratio.max() < KAPPA
-    assert np.min((1 - b) * KAPPA + g) >= 0.0  # with that lead the palm never closes on the face
+def test_neither_palm_closes_on_its_face_during_the_ride() -> None:
+    """The gaps of the module docstring (per unit of v_n ride_s, beyond the standoff): a palm the object moves towards,
+    travelling half the object's way, k = 1/2 - u + b/2 + h; a trailing palm, travelling all of it, -g = u - b - h."""
+    u = np.linspace(0.0, 1.0, 100_001)
+    b, h = 10 * u**3 - 15 * u**4 + 6 * u**5, hermite_end_velocity(u)
+    k, g = (1 - LEADING_FRACTION) - u + LEADING_FRACTION * b + h, b + h - u
+    np.testing.assert_allclose(k, (1 - u) ** 3 * (1 + u) / 2, atol=1e-14)  # the factored forms
+    np.testing.assert_allclose(g, -u * (1 - u) ** 3 * (3 * u + 1), atol=1e-14)
+    assert k.min() >= 0.0 and g.max() <= 0.0 and TRAILING_FRACTION == 1.0
+
+
+def test_half_the_travel_is_the_gentlest_ride() -> None:
+    """A joint moving w / 2 while reaching w / dt peaks at 1.5 |w| / dt^2; moving w, at 3.94 |w| / dt^2."""
+    w = np.linspace(-1.0, 1.0, 12)
+    for alpha, peak in ((0.5, 1.5), (1.0, 3.9405)):
+        seg = ArrivalSegment(0.0, np.zeros(12), 1.0, alpha * w, w)
+        np.testing.assert_allclose(seg.peak_rates()[1], peak * np.abs(w), rtol=1e-4)
+    worse = [ArrivalSegment(0.0, np.zeros(12), 1.0, a * w, w).peak_rates()[1].max() for a in (0.4, 0.45, 0.55, 0.6)]
+    assert min(worse) > 1.5 * np.abs(w).max()
 
 
 def test_exact_peak_rates_match_dense_sampling() -> None:
@@ -112,6 +123,7 @@ def test_the_plan_ends_at_the_standoff_pose_moving_with_the_object(fast_plan) ->
     assert np.linalg.norm(v_box) == pytest.approx(0.4)
     arrival = r.plan.summary["arrival"]
     assert arrival["palm_speed_error_m_s"] < 1e-9 and arrival["palm_position_error_m"] < 1e-9
+    assert arrival["travel_fraction"] == {"left": 1.0, "right": 0.5}  # the box moves away from left, towards right
     assert arrival["ride_start_s"] < T and r.plan.summary["t_end_s"] == T
 
 

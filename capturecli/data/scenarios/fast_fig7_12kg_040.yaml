@@ -1,10 +1,11 @@
 # Issue 11: the largest momentum captured end to end with gravity on the dual UR5: Fig 7's capture with a 12.5 kg
-# box at 0.4 m/s (5 kg m/s, 4x Fig 7's), arriving moving. The plan's last ride (precontact.arrival: moving) takes
-# both palms from rest to the box's velocity at their standoff poses at T, so the arms meet the box instead of
-# waiting for it; a short contact phase (1.3 s: 0.6 s approach, 0.3 s squeeze ramp, 0.2 s load transfer) keeps
+# box at 0.4 m/s (5 kg m/s, 4x Fig 7's), arriving moving. The plan's last ride (precontact.arrival: moving; the
+# stage picks a 1.2 s ride with leads of 0.1 and 0.2 m) takes both palms from rest to the box's velocity at their
+# standoff poses at T, so the arms meet the box instead of waiting for it (at rest the plan cannot be timed); a
+# short contact phase (1.3 s: 0.6 s approach, 0.3 s squeeze ramp, 0.2 s load transfer) keeps
 # the whole capture in the arms' reach: the box rides 0.52 m between T and post-contact. The squeeze needs
 # 12.5 kg x 9.81 / (2 x 0.375) = 164 N per palm: the normal limit is 200 N. Limits reached (measured): the
-# ride's elbow acceleration 98 % of its limit; the shoulder-lift torque 80 % of its effort limit while riding.
+# ride at 98 % of the joint acceleration limits; the left shoulder-lift torque 80 % of its effort limit.
 name: fast_fig7_12kg_040
 description: >
   Fig 7's capture at 5 kg m/s with gravity: a 12.5 kg box on a platform at 0.4 m/s along +x, met by a moving
