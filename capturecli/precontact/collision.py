@@ -103,8 +103,8 @@ class SceneChecker:
         gb = np.array([probe.model.geom(pairs[k].geom_b).id for k in sp], dtype=int)
         self._spheres = (sp, ga, gb, probe.model.geom_rbound[ga] + probe.model.geom_rbound[gb]
                          + self.clearance_m[sp] + self.tolerance_m)  # (pairs, geom a, geom b, radii + offset)
-        self._is_sphere = np.zeros(len(pairs), dtype=bool)
-        self._is_sphere[sp] = True
+        self._sphere_slot = np.full(len(pairs), -1, dtype=int)  # pair -> its index in self._spheres, or -1
+        self._sphere_slot[sp] = np.arange(sp.size)
 
         def own_pairs(spec: mujoco.MjSpec) -> None:
             for g in spec.geoms:
@@ -282,10 +282,10 @@ class SceneChecker:
         counts: list[int] = []
         dists: list[Array] = []
         geoms: list[Array] = []
-        spheres = self._spheres[0].size and (pairs is None or self._is_sphere[pairs].any())
-        xpos = np.empty((n, m.ngeom, 3)) if spheres else None
+        spheres = self._sphere_columns(pairs)
+        xpos = np.empty((n, m.ngeom, 3)) if spheres is not None else None
         pair_key, offset, key_weights = self._pair_key, self._offset, self._key_weights
-        kinematics, collision = mujoco.mj_kinematics, mujoco.mj_collision
+        kinematics, collision, smallest = mujoco.mj_kinematics, mujoco.mj_collision, np.minimum.reduce
         d_qpos, d_mpos, d_mquat = d.qpos, d.mocap_pos, d.mocap_quat
         obstacles = mpos.shape[1] > 0
         if obstacles:
@@ -307,13 +307,25 @@ class SceneChecker:
                 con = d.contact
                 dist = con.dist[:c].copy()
                 geom = con.geom[:c].copy()
-                closest = dist.min()
-                if closest < lo or (closest < hi and (dist - offset[pair_key[geom @ key_weights]]).min() < stop):
+                closest = smallest(dist)
+                if closest < lo or (closest < hi and smallest(dist - offset[pair_key[geom @ key_weights]]) < stop):
                     n = i
                     counts.pop()
                     break
                 dists.append(dist), geoms.append(geom)
-        return self._assemble(n, xpos, counts, dists, geoms, pairs)
+        return self._assemble(n, xpos, spheres, counts, dists, geoms, pairs)
+
+    def _sphere_columns(self, pairs: Array | None) -> tuple[Array, Array] | None:
+        """Of the columns `slacks` returns (every pair, or `pairs`): those whose pair has a bounding-spheres slack
+        and each one's index in self._spheres; None if there are none (no geom positions needed)."""
+        sp = self._spheres[0]
+        if not sp.size:
+            return None
+        if pairs is None:
+            return sp, np.arange(sp.size)
+        slot = self._sphere_slot[pairs]
+        columns = np.flatnonzero(slot >= 0)
+        return (columns, slot[columns]) if columns.size else None
 
     def _pass_one(self, q: Array, t: float) -> mujoco.MjData:
         """MuJoCo's collision pass of one state (q (12,) rad, t s), writing only what changes: the robot's joints
@@ -368,28 +380,34 @@ class SceneChecker:
             np.minimum.at(out, k, value)
         return out
 
-    def _assemble(self, n: int, xpos: Array | None, counts: list[int], dists: list[Array], geoms: list[Array],
-                  pairs: Array | None) -> Array:
+    def _assemble(self, n: int, xpos: Array | None, spheres: tuple[Array, Array] | None, counts: list[int],
+                  dists: list[Array], geoms: list[Array], pairs: Array | None) -> Array:
         """The slacks (n, columns) of `slacks` from its states' contacts (per state: how many, their distances
-        and geom pairs) and geom positions."""
-        out = np.empty((n, len(self._offset)))
-        if n:
-            out[:] = self.far_slack_m
-            if xpos is not None:
-                sp, a, b, radii = self._spheres
-                gap = xpos[:n, a] - xpos[:n, b]
-                out[:, sp] = np.maximum(out[:, sp], np.sqrt(np.add.reduce(gap * gap, axis=2)) - radii)
-            if dists:
-                # A reported contact is closer than its pair's margin, so its slack is below the far slack and the
-                # spheres' gap (a lower bound of the same distance): each pair's closest contact is its slack.
-                if n == 1:  # one state (a motion's new end): fewer calls
-                    k = self._pair_key[geoms[0] @ self._key_weights]
-                    np.minimum.at(out[0], k, dists[0] - self._offset[k])
-                else:
-                    k = self._pair_key[np.concatenate(geoms) @ self._key_weights]
-                    rows = np.repeat(np.arange(len(counts)), counts)
-                    np.minimum.at(out, (rows, k), np.concatenate(dists) - self._offset[k])
-        return out if pairs is None else out[:, pairs]
+        and geom pairs) and geom positions; only the returned columns (every pair, or `pairs`) are computed."""
+        far = self.far_slack_m if pairs is None else self.far_slack_m[pairs]
+        out = np.empty((n, far.shape[0]))
+        if not n:
+            return out
+        out[:] = far
+        if xpos is not None and spheres is not None:
+            columns, slot = spheres
+            _, a, b, radii = self._spheres
+            gap = xpos[:n, a[slot]] - xpos[:n, b[slot]]
+            out[:, columns] = np.maximum(out[:, columns], np.sqrt(np.add.reduce(gap * gap, axis=2)) - radii[slot])
+        if dists:
+            # A reported contact is closer than its pair's margin, so its slack is below the far slack and the
+            # spheres' gap (a lower bound of the same distance): each pair's closest contact is its slack.
+            k = self._pair_key[np.concatenate(geoms) @ self._key_weights]
+            value = np.concatenate(dists) - self._offset[k]
+            rows = np.repeat(np.arange(len(counts)), counts)
+            if pairs is not None:  # the contacts of the returned columns, in their column
+                column_of = np.full(len(self._offset), -1)
+                column_of[pairs] = np.arange(len(pairs))
+                k = column_of[k]
+                kept = k >= 0
+                rows, k, value = rows[kept], k[kept], value[kept]
+            np.minimum.at(out, (rows, k), value)
+        return out
 
     def _slack_of(self, dist: Array, geom: Array) -> Array:
         return dist - self._offset[self._pair_of[geom[:, 0], geom[:, 1]]]

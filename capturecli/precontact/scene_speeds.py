@@ -12,6 +12,7 @@ waypoint, where the body holds its pose).
 
 from __future__ import annotations
 
+import bisect
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -67,22 +68,23 @@ class SceneSpeeds:
         for b, p in enumerate(profiles):
             table[:, b] = p.speeds_m_s[np.searchsorted(p.breaks_s, probe, side="right")]
         self._breaks, self._table = breaks, table
+        self._breaks_list = breaks.tolist()  # bisect on a list: a scalar searchsorted costs more than the window
         self.constant = len(breaks) == 0
 
     def window_m_s(self, t0_s: float, t1_s: float) -> Array:
         """(n_bodies,) m/s: the largest speed of any point of each body during [t0_s, t1_s]."""
         if self.constant:
             return self._table[0]
-        i0 = int(np.searchsorted(self._breaks, t0_s, side="right"))
-        i1 = int(np.searchsorted(self._breaks, t1_s, side="left"))
-        return self._table[i0:max(i1, i0) + 1].max(axis=0)
+        i0 = bisect.bisect_right(self._breaks_list, t0_s)
+        i1 = bisect.bisect_left(self._breaks_list, t1_s)
+        return self._table[i0] if i1 <= i0 else self._table[i0:i1 + 1].max(axis=0)
 
     def for_pairs(self, pair_body: Array) -> SceneSpeeds:
         """The same bounds indexed by pair: column k is the bound of pair k's body (0 for geoms that never move
         by themselves, pair_body == len(names))."""
         out = object.__new__(SceneSpeeds)
         out.names = [f"pair {k}" for k in range(len(pair_body))]
-        out._breaks, out.constant = self._breaks, self.constant
+        out._breaks, out._breaks_list, out.constant = self._breaks, self._breaks_list, self.constant
         out._table = np.column_stack([self._table, np.zeros(len(self._table))])[:, pair_body]
         return out
 
