@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from capturecli.pipeline import RunOptions, run_stages
+from capturecli.precontact.pairs import collision_pairs
+from capturecli.robot.scene import build_scene
 from capturecli.scenario import load_scenario
 from tests.helpers import DEFAULT_SCENARIO, SCENARIOS, run_cli
 
@@ -49,6 +51,24 @@ def test_cli_run_exit_codes_and_table(tmp_path: Path) -> None:
     assert r.returncode == 0 and "post.mcap" in r.stdout and "squeeze" in r.stdout
     r = run_cli("run", str(DEFAULT_SCENARIO), "--out", str(tmp_path / "a"), "--stage", "bogus")
     assert r.returncode == 2 and "unknown stage" in r.stderr
+
+
+def test_a_free_floating_box_is_captured_in_zero_gravity(tmp_path: Path) -> None:
+    """Issue 11: 20 kg drifting at 0.3 m/s (6 kg m/s) with nothing under it and no gravity: captured, stopped
+    and moved; the platform is no body, so the planner checks no pair with it and nothing ever pushes on it."""
+    s = load_scenario(SCENARIOS / "zero_g_free_20kg_030.yaml")
+    assert not s.platform.solid and not s.postcontact.gravity
+    out = run_stages(s, tmp_path, THREE)
+    assert [o.status for o in out] == ["ok", "ok", "ok"], [o.message for o in out]
+    sim = out[2].summary
+    assert sim["success"] and sim["held_at_end"] and s.object.mass_kg * 0.3 == 6.0
+    assert sim["max_box_tracking_error_post_mm"] <= 2.5  # the issue's figure (the paper's)
+    assert sim["platform_load_at_switch_n"] == 0.0
+    assert max(sim["touch_speed_left_m_s"], sim["touch_speed_right_m_s"]) <= s.success.max_touch_speed_m_s
+    policy = collision_pairs(build_scene(s), s)
+    assert policy.checked and all("platform" not in (p.geom_a, p.geom_b) for p in policy.checked)
+    solid = s.model_copy(update={"platform": s.platform.model_copy(update={"solid": True})})
+    assert any(p.geom_b == "platform" for p in collision_pairs(build_scene(solid), solid).checked)
 
 
 def test_a_fast_heavy_box_is_captured_end_to_end_arriving_moving(tmp_path: Path) -> None:

@@ -53,7 +53,10 @@ def scenario_table(s: Scenario) -> Table:
               f"{fmt_vec(o.inertia_diag_kg_m2, 4)} kg m^2{' (solid box)' if o.inertia_kg_m2 is None else ''}")
     t.add_row("  at t = 0", f"{fmt_vec(o.pose.position_m)} m, rpy {fmt_vec(o.pose.rpy_rad)} rad")
     t.add_row("  friction", f"mu {o.friction.mu:g}, mu' {o.friction.mu_torsion_m:g} m")
-    t.add_row("platform", f"box {fmt_vec(s.platform.size_m)} m, {_motion_text(s.platform.motion)}")
+    if s.platform.solid:
+        t.add_row("platform", f"box {fmt_vec(s.platform.size_m)} m, {_motion_text(s.platform.motion)}")
+    else:
+        t.add_row("platform", f"none (solid: false): the object drifts free, {_motion_text(s.platform.motion)}")
     if s.obstacles:
         for ob in s.obstacles:
             t.add_row(f"obstacle {ob.name}", f"{ob.shape.kind}, {_motion_text(ob.motion)}")

@@ -1,7 +1,8 @@
 """Which pairs of geoms the pre-contact plan must keep apart, and by how much (the allowed-collision policy).
 
 - Every moving robot geom against every scene geom (floor, platform, obstacles: `clearance_m`; the object:
-  `object_clearance_m`, the pre-contact safety margin of paper section II).
+  `object_clearance_m`, the pre-contact safety margin of paper section II); not a platform that is no body
+  (`platform.solid: false`).
 - Every moving robot geom against every other robot geom (the other arm, the pedestals and bases), except
   geoms of one body or of a parent and its child (they touch at the joint by construction), and except
   *structural* pairs: pairs whose distance no joint motion changes (the shoulder housing turning above its
@@ -78,7 +79,8 @@ def collision_pairs(scene: MjScene, s: Scenario) -> PairPolicy:
     cfg = s.precontact
     robot = sorted(scene.robot_geoms)
     moving = [g for g in robot if _moving(m, g)]
-    others = [g for g in range(m.ngeom) if g not in scene.robot_geoms]
+    # Scene geoms that collide with nothing (a platform that is no body, scenario platform.solid: false) are left out.
+    others = [g for g in range(m.ngeom) if g not in scene.robot_geoms and (m.geom_contype[g] or m.geom_conaffinity[g])]
     name = [m.geom(g).name for g in range(m.ngeom)]
     checked: list[CollisionPair] = []
     for a in moving:

@@ -130,9 +130,10 @@ def build_scene(
 
     plat = world.add_body(name="platform", gravcomp=1.0)
     plat.add_freejoint(name="platform_free")
+    solid = s.platform.solid  # not solid: the object's drift only, a body nothing touches (drawn as a ghost)
     plat.add_geom(name="platform", type=mujoco.mjtGeom.mjGEOM_BOX, size=[x / 2 for x in s.platform.size_m],
-                  mass=PLATFORM_MASS_KG, contype=ENV_BIT, conaffinity=OBJECT_BIT, friction=list(PLATFORM_FRICTION),
-                  condim=4, rgba=[0.3, 0.45, 0.7, 1])
+                  mass=PLATFORM_MASS_KG, contype=ENV_BIT if solid else 0, conaffinity=OBJECT_BIT if solid else 0,
+                  friction=list(PLATFORM_FRICTION), condim=4, rgba=[0.3, 0.45, 0.7, 1.0 if solid else 0.15])
 
     obj = world.add_body(name="object")
     obj.add_freejoint(name="object_free")

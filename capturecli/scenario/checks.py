@@ -30,6 +30,7 @@ def check_scenario(s: Scenario) -> None:
     problems += _contact_schedule(s)
     problems += _world_keeps_object_on_platform(s)
     problems += _moving_arrival(s)
+    problems += _free_floating(s)
     problems += precontact_work_problems(s)
     if not problems:  # the estimate needs a consistent timing
         problems += budget_problems(s)
@@ -209,6 +210,15 @@ def _moving_arrival(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
                     "re-planning on a sensed object (sensing.object_pose with estimation) arrive at rest; use "
                     "mode: rest with a sensed object"))
     return out
+
+
+def _free_floating(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
+    """A platform that is no body (solid: false) holds nothing up: only without gravity."""
+    if s.platform.solid or not s.postcontact.gravity:
+        return []
+    return [(("platform", "solid"), "a platform that is no body (solid: false) leaves nothing under the object, "
+             "which gravity would pull down: set postcontact.gravity: false for a free-floating object, or keep the "
+             "platform solid")]
 
 
 def _world_keeps_object_on_platform(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:

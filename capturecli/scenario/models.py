@@ -144,10 +144,15 @@ class ObjectConfig(Model):
 
 
 class PlatformConfig(Model):
-    """The moving platform (a box) that carries the object; `motion` moves its centroid."""
+    """The moving platform (a box) that carries the object; `motion` moves its centroid. With solid: false
+    it is only the object's drift (a free-floating object in zero gravity: nothing touches it)."""
 
     size_m: PositiveVec3
     motion: Motion
+    solid: bool = Field(
+        default=True, description="false: the platform is no body, only the motion the object drifts with until "
+        "the robot touches it (a free-floating object; needs postcontact.gravity: false): the physics, the planner "
+        "and the carry check see no platform")
 
 
 class Obstacle(Model):

@@ -91,6 +91,17 @@ def test_object_must_start_on_platform(tmp_path: Path) -> None:
     assert f"line {_line_of(p, '[-0.5, 0.45, 0.7]')}" in err
 
 
+def test_a_platform_that_is_no_body_needs_zero_gravity(tmp_path: Path) -> None:
+    """platform.solid: false (a free-floating object) with gravity on would drop the object: refused, exit 2."""
+    p = _edit(tmp_path, "    velocity_m_s: [0.04, 0.0, 0.0]\n", "    velocity_m_s: [0.04, 0.0, 0.0]\n  solid: false\n")
+    err = _bad(p)
+    assert "platform.solid" in err and "postcontact.gravity: false" in err
+    ok = p.read_text().replace("  gravity: true", "  gravity: false")
+    assert ok != p.read_text()
+    p.write_text(ok)
+    assert not load_scenario(p).platform.solid
+
+
 def test_joint_limits_must_be_ordered_and_hold_the_start(tmp_path: Path) -> None:
     p = _edit(tmp_path, "  master: left\n", "  master: left\n  limits:\n    position_min_rad: [1, 1, 1, 1, 1, 1]\n"
               "    position_max_rad: [0, 2, 2, 2, 2, 2]\n")
