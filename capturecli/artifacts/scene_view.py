@@ -71,6 +71,8 @@ def body_entities(scene: MjScene) -> list[SceneEntity]:
         pos, quat = m.geom_pos[g], m.geom_quat[g]
         r, h = float(size[0]), float(size[1])
         c = dict(zip("rgba", _rgba(name), strict=True))
+        if name == "platform":  # a platform that is no body (platform.solid: false) is translucent in the model
+            c["a"] = min(c["a"], float(m.geom_rgba[g, 3]))
         if kind == mujoco.mjtGeom.mjGEOM_CAPSULE:  # no capsule primitive: a cylinder and two end spheres
             e.cylinders.add(pose=_pose(pos, quat), size=Vector3(x=2 * r, y=2 * r, z=2 * h), bottom_scale=1.0,
                             top_scale=1.0, color=c)

@@ -47,7 +47,10 @@ def log_geometry(sender: ColumnSender, scene: MjScene, bodies: list[int]) -> Non
         name = m.geom(g).name or f"geom{g}"
         path = f"{body_entity(m, b)}/{name}"
         sender.static(path, rr.Transform3D(translation=m.geom_pos[g], quaternion=xyzw(m.geom_quat[g])))
-        size, colour, kind = m.geom_size[g], _colour(m.body(b).name), m.geom_type[g]
+        size, kind = m.geom_size[g], m.geom_type[g]
+        colour: tuple[int, ...] = _colour(m.body(b).name)
+        if m.body(b).name == "platform" and m.geom_rgba[g, 3] < 1.0:  # no body (platform.solid: false): a ghost
+            colour = (*colour, int(round(255 * float(m.geom_rgba[g, 3]))))
         if kind == mujoco.mjtGeom.mjGEOM_CAPSULE:
             prim = rr.Capsules3D(lengths=[2 * size[1]], radii=[size[0]], translations=[[0, 0, -size[1]]],
                                  colors=[colour])
