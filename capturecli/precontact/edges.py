@@ -64,6 +64,7 @@ _FRACTIONS = [np.arange(1, n) / n if n else np.zeros(0) for n in range(MAX_PIECE
 _ORDER = [np.argsort(_RANK[n, 1:n], kind="stable") if n else np.zeros(0, dtype=int) for n in range(MAX_PIECES + 1)]
 CACHE_STATES = 50_000  # endpoint slacks kept (oldest dropped first)
 _ZERO, _ONE = np.zeros(1), np.ones(1)  # a whole motion's ends (u and b); never written to
+_largest, _any_row = np.maximum.reduce, np.logical_or.reduce  # the ufuncs' own reductions (no wrapper calls)
 
 
 class EdgeCounters(NamedTuple):
@@ -97,6 +98,7 @@ class EdgeChecker:
         self.expired = False
         self.tally = [0, 0, 0, 0]  # the counters (EdgeCounters' order), updated in place
         self._cache: dict[tuple[bytes, float], Array] = {}
+        self._new = np.zeros((0, 0))  # the last new points' slacks (_slacks_into)
 
     @property
     def counters(self) -> EdgeCounters:
@@ -189,48 +191,50 @@ class EdgeChecker:
         reach = (np.abs(dq) if segment is None else segment.travel_rad) @ self.lever_arms_T  # (n_pairs,) m
         scene = dt * self._pair_speeds.window_m_s(t_a, t_b)  # (n_pairs,) m
         progress = self.law.progress if segment is None else segment.bound_progress
+        b_end = _ONE if segment is None else progress(_ONE)
+        # The whole motion first, on vectors: (b(1) - b(0)) reach + (1 - 0) scene against the ends' slacks. Most
+        # motions end here or after one split, and written for few numpy calls (the planner makes thousands).
+        ratio = (b_end[0] * reach + scene) / (s_a + s_b)
+        worst = float(_largest(ratio))
+        if worst <= 1.0:
+            return True
+        pairs = np.flatnonzero(ratio > 1.0)  # the pairs not yet known to be safe (the others are, throughout)
+        reach, scene = reach.take(pairs), scene.take(pairs)
+        # Cut the motion into as many equal parts as its ends' slacks ask for (at least two: worst > 1).
+        k = min(math.ceil(SPLIT_FACTOR * worst), MAX_PIECES)
+        order = _ORDER[k]
+        um = _FRACTIONS[k]
+        bm = progress(um)
+        if not self._slacks_into(q_a, t_a, dq, dt, um, bm, order, segment, pairs, keep):
+            return False
+        sm = self._new
         # The open stretches (their ends as fractions u of the motion's time, the progress b and the slacks
-        # there) and the pairs not yet known to be safe on all of them (a pair safe on every open stretch is
-        # safe throughout).
-        u0, u1, b0, b1 = _ZERO, _ONE, _ZERO, _ONE if segment is None else progress(_ONE)
-        s0, s1 = s_a[None, :], s_b[None, :]
-        pairs = self._all_pairs
+        # there), pairwise between the nodes 0, um..., 1.
+        u0, u1 = np.concatenate((_ZERO, um)), np.concatenate((um, _ONE))
+        b0, b1 = np.concatenate((_ZERO, bm)), np.concatenate((bm, b_end))
+        s0, s1 = np.concatenate((s_a.take(pairs)[None, :], sm)), np.concatenate((sm, s_b.take(pairs)[None, :]))
         for _ in range(MAX_LEVELS):
             ratio = (np.multiply.outer(b1 - b0, reach) + np.multiply.outer(u1 - u0, scene)) / (s0 + s1)
-            unsafe = (ratio > 1.0).any(axis=0)  # > 1: not yet known to be safe on that stretch
+            unsafe = _any_row(ratio > 1.0)  # > 1: not yet known to be safe on that stretch
             if not unsafe.any():
                 return True
             if not unsafe.all():
                 pairs, reach, scene = pairs[unsafe], reach[unsafe], scene[unsafe]
                 ratio, s0, s1 = ratio[:, unsafe], s0[:, unsafe], s1[:, unsafe]
-            worst = ratio.max(axis=1)
+            worst_of = _largest(ratio, axis=1)
             # Cut each open stretch into as many equal parts as its ends' slacks ask for, and check the new
             # points coarse to fine.
-            if len(worst) == 1:  # the common case, in fewer steps
-                k = min(max(math.ceil(SPLIT_FACTOR * float(worst[0])), 1), MAX_PIECES)
-                order = _ORDER[k]
-                um = u0[0] + (u1[0] - u0[0]) * _FRACTIONS[k]
-            else:
-                open_ = worst > 1.0
-                n = np.minimum(np.maximum(np.ceil(SPLIT_FACTOR * worst[open_]), 1.0), MAX_PIECES).astype(int)
-                u0, u1, b0, b1, s0, s1 = u0[open_], u1[open_], b0[open_], b1[open_], s0[open_], s1[open_]
-                owner = np.repeat(np.arange(len(n)), n - 1)
-                j = np.arange(len(owner)) - np.repeat(np.cumsum(n - 1) - (n - 1), n - 1) + 1
-                um = u0[owner] + (u1 - u0)[owner] * j / n[owner]
-                order = np.lexsort((owner, _RANK[n[owner], j]))
+            open_ = worst_of > 1.0
+            n = np.minimum(np.maximum(np.ceil(SPLIT_FACTOR * worst_of[open_]), 1.0), MAX_PIECES).astype(int)
+            u0, u1, b0, b1, s0, s1 = u0[open_], u1[open_], b0[open_], b1[open_], s0[open_], s1[open_]
+            owner = np.repeat(np.arange(len(n)), n - 1)
+            j = np.arange(len(owner)) - np.repeat(np.cumsum(n - 1) - (n - 1), n - 1) + 1
+            um = u0[owner] + (u1 - u0)[owner] * j / n[owner]
+            order = np.lexsort((owner, _RANK[n[owner], j]))
             bm = progress(um)
-            b_check = bm[order]
-            states = q_a + np.multiply.outer(b_check, dq) if segment is None else segment.positions(um[order])
-            got = self.checker.slacks(states, t_a + um[order] * dt,
-                                      stop_below=keep, pairs=pairs)
-            if len(got) < len(order):
-                return False  # a state that is not valid (slacks stops there)
-            sm = np.empty((len(um), len(pairs)))
-            sm[order] = got
-            if len(worst) == 1:
-                u0, u1, b0, b1 = (np.concatenate(x) for x in ((u0, um), (um, u1), (b0, bm), (bm, b1)))
-                s0, s1 = np.concatenate([s0, sm]), np.concatenate([sm, s1])
-                continue
+            if not self._slacks_into(q_a, t_a, dq, dt, um, bm, order, segment, pairs, keep):
+                return False
+            sm = self._new
             # The new stretches: the nodes of each open one (its ends and new points) in order, pairwise.
             base = np.cumsum(n + 1) - (n + 1)
             last = base + n
@@ -247,6 +251,20 @@ class EdgeChecker:
             (nu, nb, ns) = nodes
             u0, u1, b0, b1, s0, s1 = nu[left], nu[left + 1], nb[left], nb[left + 1], ns[left], ns[left + 1]
         return False  # pragma: no cover - the depth guard (see MAX_LEVELS)
+
+    def _slacks_into(self, q_a: Array, t_a: float, dq: Array, dt: float, um: Array, bm: Array, order: Array,
+                     segment: ArrivalSegment | None, pairs: Array, keep: float) -> bool:
+        """Check the new points (fractions um of the motion's time, progress bm there) in `order`; their slacks
+        (len(um), len(pairs)) in um's order land in self._new. False at the first one that is not valid."""
+        b_check = bm[order]
+        states = q_a + np.multiply.outer(b_check, dq) if segment is None else segment.positions(um[order])
+        got = self.checker.slacks(states, t_a + um[order] * dt, stop_below=keep, pairs=pairs)
+        if len(got) < len(order):
+            return False  # a state that is not valid (slacks stops there)
+        sm = np.empty((len(um), len(pairs)))
+        sm[order] = got
+        self._new = sm
+        return True
 
 
 def scenario_edge_checker(s: Scenario, checker: SceneChecker) -> EdgeChecker:
