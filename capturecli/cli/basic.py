@@ -56,7 +56,8 @@ def scenario_table(s: Scenario) -> Table:
     if s.platform.solid:
         t.add_row("platform", f"box {fmt_vec(s.platform.size_m)} m, {_motion_text(s.platform.motion)}")
     else:
-        t.add_row("platform", f"none (solid: false): the object drifts free, {_motion_text(s.platform.motion)}")
+        v = s.platform.motion.twist_at(0.0)[0][0]
+        t.add_row("platform", f"none (solid: false): the object drifts free from its pose at {fmt_vec(v)} m/s")
     if s.obstacles:
         for ob in s.obstacles:
             t.add_row(f"obstacle {ob.name}", f"{ob.shape.kind}, {_motion_text(ob.motion)}")
@@ -65,6 +66,13 @@ def scenario_table(s: Scenario) -> Table:
     ph = s.phases
     t.add_row("phases", f"pre-contact 0-{ph.precontact_end_s:g} s, contact to {ph.contact_end_s:g} s, "
               f"post-contact to {ph.postcontact_end_s:g} s")
+    arr = s.precontact.arrival
+    if arr.mode == "moving":
+        ride = "the first that plans of 0.5-2 s" if arr.ride_s is None else f"{arr.ride_s:g} s"
+        lead = "0.03-0.2 m" if arr.lead_m is None else f"{arr.lead_m:g} m"
+        t.add_row("arrival", f"moving: the palms reach the box's velocity at T (ride {ride}, lead {lead})")
+    else:
+        t.add_row("arrival", "at rest at T")
     c = s.contact
     t.add_row("contact", f"left palm on {c.left.face}, right palm on {c.right.face}, "
               f"standoff {c.standoff_m:g} m")
@@ -75,7 +83,8 @@ def scenario_table(s: Scenario) -> Table:
     t.add_row("  limits", f"wrench {fmt_vec(pc.wrench_limits.min)} .. {fmt_vec(pc.wrench_limits.max)}; "
               f"x {fmt_vec(np.array(pc.state_limits.bounds()[0]))} .. {fmt_vec(np.array(pc.state_limits.bounds()[1]))}")
     t.add_row("  solver", f"gravity {'on' if pc.gravity else 'off'}, {pc.knots} knots, {pc.collocation}, "
-              f"friction margin {pc.friction_margin:g}; naive impulse: {pc.naive_impulse}")
+              f"friction margin {pc.friction_margin:g}, normal-force floor {pc.min_normal_force_n:g} N; "
+              f"naive impulse: {pc.naive_impulse}")
     t.add_row("controller", f"period {s.controller.period_s * 1e3:g} ms; impedance M "
               f"{fmt_vec(s.controller.impedance.mass)} B {fmt_vec(s.controller.impedance.damping)} "
               f"K {fmt_vec(s.controller.impedance.stiffness)}")

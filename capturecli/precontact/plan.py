@@ -25,7 +25,7 @@ from capturecli.artifacts.precontact_plan import (
 )
 from capturecli.errors import Infeasible, StageFailed
 from capturecli.fileio import check_output_path
-from capturecli.precontact.arrival import ArrivalBlocked, blocked_arrival
+from capturecli.precontact.arrival import ArrivalBlocked, blocked_arrival, rest_to_rest_reach_rad
 from capturecli.precontact.arrival_law import ArrivalSegment, ArrivingTrajectory
 from capturecli.precontact.collision import SceneChecker
 from capturecli.precontact.deadline import DEFAULT_TIMEOUT_S, Deadline, TimedOut
@@ -152,6 +152,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
     cfg, lim = s.precontact, s.robot.limits
     T = s.phases.precontact_end_s if t_goal_s is None else t_goal_s
     v_max, a_max = edges.v_max, edges.a_max
+    _refuse_out_of_time(s, q0, q_T, T, v_max, a_max, t_goal_s is not None)
     edges.deadline = deadline.at
     t0, cpu0, checks0 = time.perf_counter(), time.process_time(), edges.checker.checks
     trajectory, raw_waypoints, stats, attempts, path, doing = None, 0, None, 0, None, "planning"
@@ -254,6 +255,26 @@ def _refuse_blocked(s: Scenario, checker: SceneChecker, edges: EdgeChecker, q_go
         raise _impossible(s, proof, edges.v_max, edges.a_max, t_goal_s)
 
 
+def _refuse_out_of_time(s: Scenario, q0: Array, q_T: Array, T_s: float, v_max: Array, a_max: Array,
+                        ride_start: bool) -> None:
+    """Infeasible when some joint cannot move from q0 to q_T from rest to rest in T_s s within its limits
+    (arrival.rest_to_rest_reach_rad), whatever the path: no planner or timeout can help."""
+    need = np.abs(np.asarray(q_T) - q0)
+    can = rest_to_rest_reach_rad(T_s, v_max, a_max)
+    over = need - can
+    j = int(np.argmax(over))
+    if over[j] <= 1e-9:
+        return
+    goal = "the moving arrival's ride start" if ride_start else "the pre-contact posture"
+    more = (" (a later ride start: a shorter precontact.arrival.ride_s)" if ride_start else "")
+    raise Infeasible(
+        f"impossible within the joint limits: joint {j % 6 + 1} of the {ARMS[j // 6]} arm must move "
+        f"{need[j]:.3g} rad from its start to {goal} between t = 0 and {T_s:.3g} s, but from rest to rest it can "
+        f"move at most {can[j]:.3g} rad in that time (speed {v_max[j]:.3g} rad/s, acceleration "
+        f"{a_max[j]:.3g} rad/s^2). No planner and no --timeout can change this: allow more time "
+        f"(phases.precontact_end_s{more}) or larger joint limits (robot.limits, precontact.speed_scale).")
+
+
 def _arrival_problem(edges: EdgeChecker, checker: SceneChecker, segment: ArrivalSegment) -> str | None:
     """Why the arrival segment is refused (the limits, or the first state found not clear), or None if it is within
     the limits and clear at every instant."""
@@ -281,7 +302,8 @@ def _plan_moving(s: Scenario, edges: EdgeChecker, checker: SceneChecker, posture
     failed; Infeasible when the only candidate's ride start is provably out of time."""
     arms = load_dual_arm(s.robot)
     tried: list[str] = []
-    candidates = s.precontact.arrival.candidates()
+    proven = 0  # candidates refused as impossible within the joint limits
+    candidates = s.precontact.arrival.candidates(s.phases.precontact_end_s)
     if max(approach_speeds_m_s(s).values()) <= 1e-9:  # no palm the object moves towards: no extra lead to try
         candidates = [c for c in candidates if c[2] == 0.0]
     for ride_s, lead_m, extra_m in candidates:
@@ -301,14 +323,26 @@ def _plan_moving(s: Scenario, edges: EdgeChecker, checker: SceneChecker, posture
             if len(candidates) == 1:
                 _refuse_blocked(s, checker, edges, seg.q_a_rad, seg.t_a_s)
             path = plan_path(s, edges, q0, seg.q_a_rad, deadline, on_step, t_goal_s=seg.t_a_s)
-        except TimedOut:
-            raise
+        except TimedOut as e:
+            raise TimedOut(f"{e}" + (f" (before it, {len(tried)} rides failed: " + "; ".join(tried) + ")"
+                                     if tried else "")) from None
+        except Infeasible as e:
+            if len(candidates) == 1:
+                raise
+            tried.append(f"{label}: {e.message.split(': ', 1)[-1].split('. No planner')[0]}")
+            proven += 1
+            continue
         except StageFailed as e:
-            tried.append(f"{label}: {e}")
+            tried.append(f"{label}: {str(e).rstrip('.')}")
             continue
         return path._replace(trajectory=ArrivingTrajectory(path.trajectory, seg)), arrival
-    raise StageFailed("no moving arrival could be planned; " + "; ".join(tried)
-                      + ". Set precontact.arrival.ride_s and lead_m, or use mode: rest.")
+    advice = ("Set precontact.arrival.ride_s and lead_m, or use mode: rest" if len(candidates) > 1
+              else "Try another precontact.arrival.ride_s or lead_m, or mode: rest")
+    if proven == len(candidates):
+        raise Infeasible("impossible within the joint limits: no moving arrival's ride start can be reached in time; "
+                         + "; ".join(tried) + ". No planner and no --timeout can change this: allow more time "
+                         "(phases.precontact_end_s, a shorter precontact.arrival.ride_s) or larger joint limits.")
+    raise StageFailed("no moving arrival could be planned; " + "; ".join(tried) + f". {advice}.")
 
 
 def _arrival_summary(s: Scenario, arrival: MovingArrival, posture: PrecontactPosture, edges: EdgeChecker

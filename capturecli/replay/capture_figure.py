@@ -36,7 +36,8 @@ def _legend_handles(s: Scenario, palms: bool) -> list[Line2D | Patch]:
     h: list[Line2D | Patch] = [Patch(color=_ROBOT_RGB, label="arm links (collision capsules)"),
                                Patch(color=_PALM_RGB, label="palms (force/torque sensor + plate)"),
                                Patch(color=_COLOURS["object"], alpha=0.6, label=f"box ({s.object.mass_kg:g} kg)"),
-                               Patch(color=_COLOURS["platform"], alpha=0.4, label="moving platform")]
+                               Patch(color=_COLOURS["platform"], alpha=0.4 if s.platform.solid else 0.1,
+                                     label="moving platform" if s.platform.solid else "no platform: the box's drift")]
     if s.obstacles:
         h.append(Line2D([], [], color=_OBSTACLE_RGB, lw=3, label="obstacles"))
     h.append(Line2D([], [], color=_COLOURS["object"], ls="--", label="box centroid path so far"))
@@ -97,7 +98,10 @@ def _draw_geoms(ax: plt.Axes, scene: MjScene, d: mujoco.MjData, pts_per_m: float
             continue
         p, R, size, kind = d.geom_xpos[g], d.geom_xmat[g].reshape(3, 3), m.geom_size[g], m.geom_type[g]
         if kind == mujoco.mjtGeom.mjGEOM_BOX:
-            _cuboid(ax, p, R, size[:3], colour, 0.55 if g in scene.robot_geoms else 0.35)
+            alpha = 0.55 if g in scene.robot_geoms else 0.35
+            if int(m.geom_bodyid[g]) == scene.platform_body:  # a platform that is no body is translucent: fainter
+                alpha *= float(m.geom_rgba[g, 3])
+            _cuboid(ax, p, R, size[:3], colour, alpha)
         elif kind == mujoco.mjtGeom.mjGEOM_CAPSULE or (kind == mujoco.mjtGeom.mjGEOM_CYLINDER and size[1] > size[0]):
             a, b = p - R[:, 2] * size[1], p + R[:, 2] * size[1]
             cap = "round" if kind == mujoco.mjtGeom.mjGEOM_CAPSULE else "butt"

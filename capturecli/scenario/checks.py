@@ -40,6 +40,8 @@ def check_scenario(s: Scenario) -> None:
 
 def _object_on_platform(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
     out: list[tuple[tuple[str | int, ...], str]] = []
+    if not s.platform.solid:  # no body to rest on: the object only shares the platform motion's drift
+        return _twist_of_the_drift(s)
     p_plat, R_plat = (a[0] for a in s.platform.motion.pose_at(0.0))
     R_rel = R_plat.T @ s.object.pose.R
     if abs(R_rel[2, 2] - 1.0) > 1e-6:
@@ -65,6 +67,13 @@ def _object_on_platform(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
              f"the object's centroid ({c[0]:.3f}, {c[1]:.3f}) m in the platform frame is outside the "
              f"platform's top (+-{half[0]:.3f}, +-{half[1]:.3f}) m")
         )
+    return out + _twist_of_the_drift(s)
+
+
+def _twist_of_the_drift(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
+    """An object twist given at t = 0 must be the one the platform's motion gives it."""
+    out: list[tuple[tuple[str | int, ...], str]] = []
+    p_plat = s.platform.motion.pose_at(0.0)[0][0]
     if s.object.twist is not None:
         v_plat, w_plat = (a[0] for a in s.platform.motion.twist_at(0.0))
         v_expected = v_plat + np.cross(w_plat, s.object.pose.p - p_plat)
@@ -199,11 +208,16 @@ def _moving_arrival(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
     """A moving arrival's ride fits in pre-contact, and is planned for the predicted object only."""
     out: list[tuple[tuple[str | int, ...], str]] = []
     cfg = s.precontact
-    longest = max(c[0] for c in cfg.arrival.candidates())
-    if cfg.arrival.mode == "moving" and longest >= s.phases.precontact_end_s:
+    T = s.phases.precontact_end_s
+    ride = cfg.arrival.ride_s
+    if cfg.arrival.mode == "moving" and ride is not None and ride >= T:
         out.append((("precontact", "arrival", "ride_s"),
-                    f"the moving arrival's ride (up to {longest:g} s) must end at T and start after t = 0, but "
-                    f"pre-contact lasts {s.phases.precontact_end_s:g} s"))
+                    f"the moving arrival's ride ({ride:g} s) must end at T and start after t = 0, but pre-contact "
+                    f"lasts {T:g} s"))
+    elif cfg.arrival.mode == "moving" and not cfg.arrival.candidates(T):
+        out.append((("precontact", "arrival", "ride_s"),
+                    f"every ride a moving arrival tries by itself (0.5-2 s) must end at T and start after t = 0, but "
+                    f"pre-contact lasts {T:g} s: give a shorter ride_s (at least 0.1 s), or use mode: rest"))
     if cfg.arrival.mode == "moving" and s.senses_object:
         out.append((("precontact", "arrival", "mode"),
                     "a moving arrival is planned for the predicted object only: the closed loop's re-targeting and "
@@ -213,19 +227,27 @@ def _moving_arrival(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
 
 
 def _free_floating(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
-    """A platform that is no body (solid: false) holds nothing up: only without gravity."""
-    if s.platform.solid or not s.postcontact.gravity:
+    """A platform that is no body (solid: false) holds nothing up, only without gravity; and nothing steers the
+    object, which drifts at its start velocity: the motion must be one (static or constant_velocity)."""
+    if s.platform.solid:
         return []
-    return [(("platform", "solid"), "a platform that is no body (solid: false) leaves nothing under the object, "
-             "which gravity would pull down: set postcontact.gravity: false for a free-floating object, or keep the "
-             "platform solid")]
+    out: list[tuple[tuple[str | int, ...], str]] = []
+    if s.postcontact.gravity:
+        out.append((("platform", "solid"), "a platform that is no body (solid: false) leaves nothing under the object, "
+                    "which gravity would pull down: set postcontact.gravity: false for a free-floating object, or "
+                    "keep the platform solid"))
+    if s.platform.motion.type not in ("static", "constant_velocity"):
+        out.append((("platform", "motion", "type"), f"a free-floating object (platform.solid: false) drifts at its "
+                    f"start velocity, so the stages' prediction of it must too: the motion must be static or "
+                    f"constant_velocity, not {s.platform.motion.type}"))
+    return out
 
 
 def _world_keeps_object_on_platform(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
     """Every draw of the object's start offset (section `world`) must leave its centroid on the platform top."""
     from capturecli.scenario.uncertainty import support
 
-    if s.world is None:
+    if s.world is None or not s.platform.solid:
         return []
     p_plat, R_plat = (a[0] for a in s.platform.motion.pose_at(0.0))
     c = R_plat.T @ (s.object.pose.p - p_plat)

@@ -151,8 +151,9 @@ class PlatformConfig(Model):
     motion: Motion
     solid: bool = Field(
         default=True, description="false: the platform is no body, only the motion the object drifts with until "
-        "the robot touches it (a free-floating object; needs postcontact.gravity: false): the physics, the planner "
-        "and the carry check see no platform")
+        "the robot touches it (a free-floating object; needs postcontact.gravity: false and a static or "
+        "constant_velocity motion): the physics, the planner and the carry check see no platform, and the object "
+        "need not rest on it")
 
 
 class Obstacle(Model):

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Annotated, Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from capturecli.scenario.base import Model
 
@@ -36,18 +36,26 @@ class ArrivalConfig(Model):
     mode: Literal["rest", "moving"] = Field(
         default="rest", description="rest: the arms stop at T (the paper's plans); moving: the last ride_s takes "
         "both palms from rest to moving with the object, so the plan ends at the standoff pose and velocity")
-    ride_s: Annotated[float, Field(gt=0.0, le=5.0)] | None = Field(
-        default=None, description="moving: the arrival segment's duration (s, 0-5), ending at T; null: the first of "
-        "0.5, 0.8, 1.2, 1.6, 2 s (with each lead) that plans")
+    ride_s: Annotated[float, Field(ge=0.1, le=5.0)] | None = Field(
+        default=None, description="moving: the arrival segment's duration (s, 0.1-5), ending at T; null: the first "
+        "of 0.5, 0.8, 1.2, 1.6, 2 s (with each lead) that plans, of those that start after t = 0")
     lead_m: Annotated[float, Field(ge=0.0, le=0.5)] | None = Field(
         default=None, description="moving: how much further out along its face's normal each palm starts the ride "
         "than its placement on the object (m, 0-0.5); null: 0.03, 0.1 or 0.2 m, with 0 or 0.1 m more for a palm the "
         "object moves towards, the first that plans")
 
-    def candidates(self) -> list[tuple[float, float, float]]:
+    @model_validator(mode="after")
+    def _ride_only_when_moving(self) -> ArrivalConfig:
+        if self.mode == "rest" and (self.ride_s is not None or self.lead_m is not None):
+            raise ValueError("ride_s and lead_m shape a moving arrival only: with mode: rest the arms stop at T; "
+                             "leave them out, or set mode: moving")
+        return self
+
+    def candidates(self, precontact_end_s: float = float("inf")) -> list[tuple[float, float, float]]:
         """The (ride_s, lead_m, front_extra_m) a moving arrival tries, in order: front_extra_m is more lead for a palm
-        the object moves towards (tried only when lead_m is not given, and only if there is such a palm)."""
-        rides = RIDE_LADDER_S if self.ride_s is None else (self.ride_s,)
+        the object moves towards (tried only when lead_m is not given, and only if there is such a palm). Rides of
+        the ladder (ride_s not given) that would not start after t = 0 are left out."""
+        rides = ([r for r in RIDE_LADDER_S if r < precontact_end_s] if self.ride_s is None else [self.ride_s])
         leads = LEAD_LADDER_M if self.lead_m is None else (self.lead_m,)
         extras = FRONT_EXTRA_LADDER_M if self.lead_m is None else (0.0,)
         return [(r, lead, x) for r in rides for lead in leads for x in extras]

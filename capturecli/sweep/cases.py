@@ -116,6 +116,12 @@ def load_sweep(path: str | Path) -> tuple[Sweep, Scenario]:
     return sweep, base
 
 
+def _problem(err: Any) -> str:
+    """One validation error as `field: message` (cross-field checks name their fields in the message)."""
+    loc, msg = ".".join(map(str, err["loc"])), str(err["msg"]).removeprefix("Value error, ")
+    return f"{loc}: {msg}" if loc else msg
+
+
 def build_cases(sweep: Sweep, base: Scenario) -> list[Case]:
     """Every case with its scenario (validated; an invalid combination keeps its error instead)."""
     data = base.model_dump(mode="json")
@@ -127,6 +133,6 @@ def build_cases(sweep: Sweep, base: Scenario) -> list[Case]:
         try:
             cases.append(Case(i, cid, inputs, Scenario.model_validate(case_data), None))
         except ValidationError as e:
-            msgs = "; ".join(f"{'.'.join(map(str, err['loc']))}: {err['msg']}" for err in e.errors())
+            msgs = "; ".join(_problem(err) for err in e.errors())
             cases.append(Case(i, cid, inputs, None, f"invalid scenario: {msgs}"))
     return cases

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from capturecli.errors import Infeasible
-from capturecli.precontact.arrival import blocked_arrival, box_blocked, reach_box_rad
+from capturecli.precontact.arrival import blocked_arrival, box_blocked, reach_box_rad, rest_to_rest_reach_rad
 from capturecli.precontact.collision import SceneChecker
 from capturecli.precontact.edges import scenario_edge_checker
 from capturecli.precontact.plan import plan_precontact
@@ -36,6 +36,31 @@ def test_reach_box_is_the_bang_bang_reach(tau) -> None:
     box = reach_box_rad(tau, v, a)
     for j in range(2):
         assert box[j] == pytest.approx(_bang_bang_reach(tau, v[j], a[j]), abs=1e-4)
+
+
+def _rest_to_rest_reach(tau: float, v: float, a: float) -> float:
+    """How far a joint gets from rest to rest in tau: full acceleration (capped at v) for the first half and, by
+    symmetry, full deceleration for the second, by explicit integration of the first half."""
+    return 2.0 * _bang_bang_reach(tau / 2.0, v, a)
+
+
+@pytest.mark.parametrize("tau", [0.05, 0.3, 0.8, 1.6, 3.0])
+def test_rest_to_rest_reach_is_the_bang_bang_distance(tau) -> None:
+    v, a = np.array([3.15, 3.2]), np.array([4.0, 6.0])
+    reach = rest_to_rest_reach_rad(tau, v, a)
+    for j in range(2):
+        assert reach[j] == pytest.approx(_rest_to_rest_reach(tau, v[j], a[j]), abs=2e-4)
+
+
+def test_a_posture_out_of_time_is_refused_at_once_naming_the_joint() -> None:
+    """0.1 s of pre-contact cannot take the arms to the V-A posture: exit 3 before any planning, no timeout advice."""
+    s = load_scenario(SCENARIOS / "paper_va_5kg.yaml")
+    short = s.model_copy(update={"phases": s.phases.model_copy(update={"precontact_end_s": 0.1})})
+    with pytest.raises(Infeasible) as e:
+        plan_precontact(short, timeout_s=30.0)
+    msg = e.value.message
+    assert msg.startswith("impossible within the joint limits: joint ") and "arm must move" in msg
+    assert "No planner and no --timeout can change this" in msg and "phases.precontact_end_s" in msg
 
 
 @pytest.fixture(scope="module")

@@ -157,3 +157,19 @@ def test_bad_arrivals_are_refused_with_the_field_named() -> None:
     assert "precontact.arrival.ride_s" in msg and "must end at T" in msg
     msg = _refusal(lambda y: y.replace("mode: moving", "mode: flying"))
     assert "precontact.arrival.mode" in msg and "moving" in msg
+    msg = _refusal(lambda y: y.replace("ride_s: null", "ride_s: 0.01"))
+    assert "precontact.arrival.ride_s" in msg and "greater than or equal to 0.1" in msg
+    msg = _refusal(lambda y: y.replace("mode: moving", "mode: rest").replace("lead_m: null", "lead_m: 0.1"))
+    assert "precontact.arrival" in msg and "moving arrival only" in msg
+    msg = _refusal(lambda y: y.replace("precontact_end_s: 10.0", "precontact_end_s: 0.5"))
+    assert "precontact.arrival.ride_s" in msg and "every ride a moving arrival tries" in msg
+
+
+def test_the_ride_ladder_keeps_only_rides_that_start_after_t_0() -> None:
+    """A short pre-contact phase keeps the ladder's rides that fit (and the scenario is valid with them)."""
+    arrival = load_scenario(FAST).precontact.arrival
+    assert {r for r, _, _ in arrival.candidates(1.0)} == {0.5, 0.8}
+    assert {r for r, _, _ in arrival.candidates()} == {0.5, 0.8, 1.2, 1.6, 2.0}
+    assert not arrival.candidates(0.5)
+    text = to_yaml(load_scenario(FAST)).replace("precontact_end_s: 10.0", "precontact_end_s: 1.0")
+    assert scenario_from_text(text, "short.yaml").phases.precontact_end_s == 1.0

@@ -100,6 +100,15 @@ def test_a_platform_that_is_no_body_needs_zero_gravity(tmp_path: Path) -> None:
     assert ok != p.read_text()
     p.write_text(ok)
     assert not load_scenario(p).platform.solid
+    # Nothing steers a free-floating object: a waypoint platform motion would predict a path it never takes.
+    steered = ok.replace("    type: constant_velocity\n", "    type: waypoints\n    waypoints:\n"
+                         "      - {t_s: 0.0, position_m: [-0.5, 0.45, 0.3]}\n"
+                         "      - {t_s: 20.0, position_m: [0.3, 0.45, 0.3]}\n", 1)
+    steered = steered.replace("    pose: {position_m: [-0.5, 0.45, 0.3]}\n    velocity_m_s: [0.04, 0.0, 0.0]\n", "")
+    assert "waypoints" in steered and "velocity_m_s: [0.04" not in steered
+    p.write_text(steered)
+    err = _bad(p)
+    assert "platform.motion.type" in err and "static or constant_velocity" in err
 
 
 def test_joint_limits_must_be_ordered_and_hold_the_start(tmp_path: Path) -> None:
