@@ -129,6 +129,13 @@ def _workspace_warning(s: Scenario) -> str:
     return workspace_warning(s, load_dual_arm(s.robot))
 
 
+def _refuse_obstacle_hits(s: Scenario, f: Path) -> None:
+    """Exit 2 when an obstacle runs into the predicted object (robot/scene_conflicts.py)."""
+    from capturecli.robot.scene_conflicts import refuse_obstacle_hits
+
+    refuse_obstacle_hits(s, str(f))
+
+
 def _is_sweep(path: Path) -> bool:
     """Whether a YAML file is a sweep (a mapping with `base` and `parameters`) rather than a scenario."""
     from capturecli.yamlio import parse_yaml
@@ -197,6 +204,7 @@ def validate(
             report(None, *sweep_tables(plan, all_cases), f"ok {f} (sweep)", quiet=quiet or json_out)
         else:
             s = load_scenario(f)
+            _refuse_obstacle_hits(s, f)
             warning = _workspace_warning(s)
             results.append({**_scenario_data(f, s), "warnings": [warning] if warning else []})
             report(None, scenario_table(s), f"ok {f}", quiet=quiet or json_out)

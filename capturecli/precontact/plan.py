@@ -51,6 +51,7 @@ from capturecli.precontact.timing import (
 )
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import load_dual_arm, palm_placement
+from capturecli.robot.scene_conflicts import refuse_obstacle_hits
 from capturecli.scenario.env import control_times
 from capturecli.scenario.motion import Poses
 from capturecli.spatial import Array, quat_wxyz_from_rotation
@@ -207,6 +208,7 @@ def plan_precontact(s: Scenario, *, timeout_s: float = DEFAULT_TIMEOUT_S, on_ste
     q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
 
     step("collision model")
+    refuse_obstacle_hits(s, f"scenario {s.name!r}")
     checker = SceneChecker(s)
     deadline.check("building the collision model")
     _start_clear(checker, q0)

@@ -1,6 +1,7 @@
-# Pre-contact planning: a gate slides across the left palm's way to its target at t = 2.5-3 s, stays
-# closed until 7 s and slides out by 7.5 s: the left arm gets there before it closes or after it opens
-# (bench/precontact_cases.py, tests/precontact).
+# Pre-contact planning: a gate slides across the left arm's way, above the box's path (z 0.73-1.23 m), at
+# t = 2.5-3 s, stays closed until 7 s and slides out by 7.5 s: the left arm gets past it before it closes or
+# after it opens (bench/precontact_cases.py, tests/precontact). (Until 2026-12-22 the gate hung to z = 0.45 m
+# and cut through the box, which the physics then pushed off the platform.)
 name: obstacles_gate
 description: >
   The V-A capture with a gate across the left palm's approach to the box, closed from 3 s to 7 s.
@@ -30,11 +31,11 @@ obstacles:
     motion:
       type: waypoints
       waypoints:
-        - {t_s: 0.0, position_m: [-0.4, 1.4, 0.7]}
-        - {t_s: 2.5, position_m: [-0.4, 1.4, 0.7]}
-        - {t_s: 3.0, position_m: [-0.4, 0.45, 0.7]}
-        - {t_s: 7.0, position_m: [-0.4, 0.45, 0.7]}
-        - {t_s: 7.5, position_m: [-0.4, 1.4, 0.7]}
+        - {t_s: 0.0, position_m: [-0.4, 1.4, 0.98]}
+        - {t_s: 2.5, position_m: [-0.4, 1.4, 0.98]}
+        - {t_s: 3.0, position_m: [-0.4, 0.45, 0.98]}
+        - {t_s: 7.0, position_m: [-0.4, 0.45, 0.98]}
+        - {t_s: 7.5, position_m: [-0.4, 1.4, 0.98]}
 phases: {precontact_end_s: 10.0, contact_end_s: 15.0, postcontact_end_s: 20.0}
 contact:
   left: {face: "-x"}

@@ -1,6 +1,8 @@
-# Pre-contact planning that is impossible in time: a block sits on the left palm's target until 0.1 s
-# before T and then leaves; no motion within the joint acceleration limits arrives in the 0.1 s left, and
-# plan-precontact says so at once (bench/precontact_cases.py, tests/precontact).
+# Pre-contact planning that is impossible in time: a block slides onto the left palm's target behind the
+# passing box (at 8.5-9 s, clear of it), sits there until 0.1 s before T and then leaves; no motion within the
+# joint acceleration limits arrives in the 0.1 s left, and plan-precontact says so at once
+# (bench/precontact_cases.py, tests/precontact). (Until 2026-12-22 the block sat there from t = 0, inside the
+# box's path.)
 name: obstacles_late_opening
 description: >
   The V-A capture with a block on the left palm's pre-contact target that leaves 0.1 s before T: impossible
@@ -27,13 +29,15 @@ platform:
     velocity_m_s: [0.04, 0.0, 0.0]
 obstacles:
   - name: late_block
-    shape: {kind: box, size_m: [0.3, 0.3, 0.3]}
+    shape: {kind: box, size_m: [0.24, 0.3, 0.3]}
     motion:
       type: waypoints
       waypoints:
-        - {t_s: 0.0, position_m: [-0.34, 0.45, 0.62]}
-        - {t_s: 9.9, position_m: [-0.34, 0.45, 0.62]}
-        - {t_s: 9.95, position_m: [-0.34, 1.6, 0.62]}
+        - {t_s: 0.0, position_m: [-0.4, 1.6, 0.66]}
+        - {t_s: 8.5, position_m: [-0.4, 1.6, 0.66]}
+        - {t_s: 9.0, position_m: [-0.4, 0.45, 0.66]}
+        - {t_s: 9.9, position_m: [-0.4, 0.45, 0.66]}
+        - {t_s: 9.95, position_m: [-0.4, 1.6, 0.66]}
 phases: {precontact_end_s: 10.0, contact_end_s: 15.0, postcontact_end_s: 20.0}
 contact:
   left: {face: "-x"}
