@@ -70,10 +70,11 @@ def _right_master(data: dict[str, Any]) -> None:
 FAST = _sphere("fast_sphere", 0.1, _waypoints((0.0, [-1.6, 0.3, 1.05]), (2.0, [-1.6, 0.3, 1.05]),
                                               (4.5, [1.6, 0.3, 1.05])))  # 1.28 m/s through the arms' way
 SLOW = _box("slow_box", [0.25, 0.25, 0.25], _moving([-0.15, 0.35, 1.15], [0.03, 0.0, 0.0]))
-# Next to the goal: a plate 3.5 cm beside the left palm at its target (on the -y side), a sphere 3 cm beside
-# the right palm's (on the +y side).
-NEAR_GOAL = (_box("plate", [0.08, 0.04, 0.1], _static([-0.30, 0.335, 0.6])),
-             _sphere("knob", 0.04, _static([0.09, 0.58, 0.6])))
+# Next to the goal: a plate 4.5 cm beside the left palm at its target (on the -y side), a sphere 5 cm beside
+# the right palm's (on the +y side); both 5-10 mm clear of the box's path (until 2026-12-22 they were 1 cm closer
+# and cut into it, which plan-precontact now refuses: robot/scene_conflicts.py).
+NEAR_GOAL = (_box("plate", [0.08, 0.04, 0.1], _static([-0.30, 0.325, 0.6])),
+             _sphere("knob", 0.04, _static([0.09, 0.60, 0.6])))
 FIVE = (_box("crate", [0.2, 0.2, 0.2], _static([0.75, 0.3, 1.3])),
         _sphere("drifter", 0.07, _moving([-0.9, 0.55, 1.1], [0.08, 0.0, 0.0])),
         _box("shuttle", [0.15, 0.15, 0.15], _waypoints((0.0, [0.0, 0.7, 0.95]), (5.0, [0.0, 0.2, 0.95]),
@@ -96,7 +97,7 @@ CASES = [
     Case("five_obstacles", "obstacles_crossing plus three", _variant("obstacles_crossing.yaml", "five_obstacles",
                                                                       _obstacles(*FIVE, keep=True))),
     Case("narrow_gap", "a 0.234 m slot in a wall", _shipped("obstacles_narrow_gap")),
-    Case("near_goal", "obstacles 3-4 cm from the palm targets", _variant("paper_va_5kg.yaml", "near_goal",
+    Case("near_goal", "obstacles 4.5-5 cm from the palm targets", _variant("paper_va_5kg.yaml", "near_goal",
                                                                          _obstacles(*NEAR_GOAL))),
     Case("turning_platform", "the platform turns 0.3 rad", _shipped("turning_platform")),
     Case("right_master", "obstacles_crossing, right arm master", _variant("obstacles_crossing.yaml", "right_master",
