@@ -49,6 +49,9 @@ def key_figures(o: StageOutcome) -> str:
     if o.stage == "simulate-contact":
         parts = ["success" if o.summary.get("success") else "capture failed"]
     parts += [_fig(o.summary, k, text, scale) for k, text, scale in _FIGURES[o.stage]]
+    arrival = o.summary.get("arrival") if o.stage == "plan-precontact" else None
+    if isinstance(arrival, dict) and isinstance(arrival.get("ride_s"), (int, float)):
+        parts.append(f"arriving moving (ride {arrival['ride_s']:g} s)")
     return ", ".join(p for p in parts if p)
 
 
