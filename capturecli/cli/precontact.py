@@ -72,7 +72,10 @@ def plan_precontact(
 
     if not timeout > 0.0:
         raise BadInput(f"--timeout must be a positive number of seconds, got {timeout:g}.")
+    from capturecli.robot.scene_conflicts import refuse_obstacle_hits
+
     s = load_scenario(scenario)
+    refuse_obstacle_hits(s, str(scenario))  # the stage checks it too, naming the scenario; here the file
     check_output_path(output)
     with stage_progress("plan-precontact", quiet=quiet) as progress:
         result = run_plan_precontact(s, output, timeout_s=timeout, command=command_line(),

@@ -13,6 +13,7 @@ from capturecli.cli.progress import stage_progress
 from capturecli.errors import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INFEASIBLE, EXIT_NO_SPACE
 from capturecli.pipeline import STAGES, RunOptions, StageOutcome, run_stages
 from capturecli.precontact.deadline import DEFAULT_TIMEOUT_S
+from capturecli.robot.scene_conflicts import refuse_obstacle_hits
 from capturecli.scenario import load_scenario
 
 _STYLE = {"ok": "green", "up to date": "cyan", "infeasible": "yellow", "failed": "red", "skipped": "dim"}
@@ -89,6 +90,8 @@ def run(
     stages whose artifacts are up to date; print one summary table. Exit 4 if the disk was full, else 2 if a
     stage met bad input, else 1 if a stage failed, else 3 if the optimisation is infeasible."""
     s = load_scenario(scenario)
+    if "plan-precontact" in (stages or STAGES):  # before any stage runs: nothing is written for such a scenario
+        refuse_obstacle_hits(s, str(scenario))
     todo = [st for st in STAGES if st in (stages or STAGES)]
     with stage_progress(f"capture run ({s.name})", quiet=quiet) as progress:
         end = s.phases.postcontact_end_s

@@ -215,9 +215,10 @@ def _moving_arrival(s: Scenario) -> list[tuple[tuple[str | int, ...], str]]:
                     f"the moving arrival's ride ({ride:g} s) must end at T and start after t = 0, but pre-contact "
                     f"lasts {T:g} s"))
     elif cfg.arrival.mode == "moving" and not cfg.arrival.candidates(T):
-        out.append((("precontact", "arrival", "ride_s"),
-                    f"every ride a moving arrival tries by itself (0.5-2 s) must end at T and start after t = 0, but "
-                    f"pre-contact lasts {T:g} s: give a shorter ride_s (at least 0.1 s), or use mode: rest"))
+        out.append((("precontact", "arrival"),
+                    f"pre-contact (phases.precontact_end_s) lasts {T:g} s, shorter than every ride a moving arrival "
+                    f"tries by itself (0.5-2 s: each must end at T and start after t = 0): give a ride_s of at least "
+                    f"0.1 s and under {T:g} s, lengthen pre-contact, or use mode: rest"))
     if cfg.arrival.mode == "moving" and s.senses_object:
         out.append((("precontact", "arrival", "mode"),
                     "a moving arrival is planned for the predicted object only: the closed loop's re-targeting and "

@@ -162,7 +162,8 @@ def test_bad_arrivals_are_refused_with_the_field_named() -> None:
     msg = _refusal(lambda y: y.replace("mode: moving", "mode: rest").replace("lead_m: null", "lead_m: 0.1"))
     assert "precontact.arrival" in msg and "moving arrival only" in msg
     msg = _refusal(lambda y: y.replace("precontact_end_s: 10.0", "precontact_end_s: 0.5"))
-    assert "precontact.arrival.ride_s" in msg and "every ride a moving arrival tries" in msg
+    assert "precontact.arrival" in msg and "every ride a moving arrival tries" in msg
+    assert "phases.precontact_end_s" in msg
 
 
 def test_the_ride_ladder_keeps_only_rides_that_start_after_t_0() -> None:

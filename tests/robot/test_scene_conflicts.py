@@ -28,8 +28,9 @@ def test_a_gate_through_the_box_is_refused_with_when_and_how_deep(tmp_path: Path
     hit = obstacle_hits_object(load_scenario(p))
     assert hit is not None and hit.obstacle == "gate" and abs(hit.t_s - 2.82) < 1e-9
     assert abs(hit.depth_m - 0.008) < 1e-6
-    for args in (("validate", str(p)), ("plan-precontact", str(p), "--output", str(tmp_path / "pre.mcap"))):
+    for args in (("validate", str(p)), ("plan-precontact", str(p), "--output", str(tmp_path / "pre.mcap")),
+                 ("run", str(p), "--output", str(tmp_path / "run"))):
         r = run_cli(*args)
         assert r.returncode == 2 and "obstacle 'gate' runs into the object at t = 2.82 s" in r.stderr, r.stderr
-        assert "Traceback" not in r.stderr
-    assert not (tmp_path / "pre.mcap").exists()
+        assert str(p) in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "pre.mcap").exists() and not (tmp_path / "run").exists()  # refused before any stage
