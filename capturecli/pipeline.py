@@ -182,10 +182,10 @@ def _run_locked(s: Scenario, out: Path, stages: Sequence[str], options: RunOptio
                                         for st in STAGES if st not in stages}
     for stage in [st for st in STAGES if st in stages]:
         interrupts.check()  # a signal a native library swallowed still stops the run here
-        if on_stage is not None:
-            on_stage(stage)
         artifact = out / ARTIFACTS[stage]
         unmet = [r for r in REQUIRES.get(stage, ()) if produced.get(r) is None]
+        if on_stage is not None and not unmet:  # a skipped stage is in the table, not in the progress
+            on_stage(stage)
         if unmet:
             outcomes.append(StageOutcome(stage, "skipped", f"needs {' and '.join(ARTIFACTS[r] for r in unmet)}",
                                          0.0, None, {}))
