@@ -54,9 +54,7 @@ def reach_box_rad(tau_s: float, v_max_rad_s: Array, a_max_rad_s2: Array) -> Arra
 def rest_to_rest_reach_rad(tau_s: float, v_max_rad_s: Array, a_max_rad_s2: Array) -> Array:
     """(12,) rad: the farthest each joint can move from rest to rest in tau_s with |qd| <= v, |qdd| <= a (bang-bang:
     a tau^2 / 4 while tau <= 2 v / a, then v tau - v^2 / a). Any time law does at most this."""
-    v, a = np.asarray(v_max_rad_s, dtype=float), np.asarray(a_max_rad_s2, dtype=float)
-    tau = max(float(tau_s), 0.0)
-    return np.where(tau <= 2.0 * v / a, 0.25 * a * tau**2, v * tau - v**2 / a)
+    return 2.0 * reach_box_rad(max(float(tau_s), 0.0) / 2.0, v_max_rad_s, a_max_rad_s2)  # accelerate, then mirror
 
 
 def _bounds(checker: SceneChecker, q: Array, t: float) -> tuple[Array, Array]:

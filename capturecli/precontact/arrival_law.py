@@ -20,6 +20,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from capturecli.interpolation import quintic_blend as _b
+from capturecli.interpolation import quintic_blend_rates as _b_rates
 from capturecli.precontact.timing import JointSamples, RestToRestTrajectory
 from capturecli.spatial import Array
 
@@ -34,14 +36,6 @@ def hermite_end_velocity(tau: Array) -> Array:
 
 def _h_rates(u: Array) -> tuple[Array, Array]:
     return u * u * (-12.0 + u * (28.0 - 15.0 * u)), u * (-24.0 + u * (84.0 - 60.0 * u))
-
-
-def _b(u: Array) -> Array:
-    return u**3 * (10.0 + u * (6.0 * u - 15.0))
-
-
-def _b_rates(u: Array) -> tuple[Array, Array]:
-    return 30.0 * u * u * (1.0 - u) ** 2, 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u)
 
 
 def cumulative_abs_h_rate(tau: Array) -> Array:

@@ -91,14 +91,12 @@ class EdgeChecker:
         self.speeds = checker.speeds
         self.pair_body = checker.pair_body
         self._pair_speeds = checker.speeds.for_pairs(checker.pair_body)
-        self._all_pairs = np.arange(len(checker.pair_body))
         self.law = law
         self.keep_m = checker.keep_m
         self.deadline = np.inf
         self.expired = False
         self.tally = [0, 0, 0, 0]  # the counters (EdgeCounters' order), updated in place
         self._cache: dict[tuple[bytes, float], Array] = {}
-        self._new = np.zeros((0, 0))  # the last new points' slacks (_slacks_into)
 
     @property
     def counters(self) -> EdgeCounters:
@@ -205,9 +203,9 @@ class EdgeChecker:
         order = _ORDER[k]
         um = _FRACTIONS[k]
         bm = progress(um)
-        if not self._slacks_into(q_a, t_a, dq, dt, um, bm, order, segment, pairs, keep):
+        sm = self._new_slacks(q_a, t_a, dq, dt, um, bm, order, segment, pairs, keep)
+        if sm is None:
             return False
-        sm = self._new
         # The open stretches (their ends as fractions u of the motion's time, the progress b and the slacks
         # there), pairwise between the nodes 0, um..., 1.
         u0, u1 = np.concatenate((_ZERO, um)), np.concatenate((um, _ONE))
@@ -232,9 +230,9 @@ class EdgeChecker:
             um = u0[owner] + (u1 - u0)[owner] * j / n[owner]
             order = np.lexsort((owner, _RANK[n[owner], j]))
             bm = progress(um)
-            if not self._slacks_into(q_a, t_a, dq, dt, um, bm, order, segment, pairs, keep):
+            sm = self._new_slacks(q_a, t_a, dq, dt, um, bm, order, segment, pairs, keep)
+            if sm is None:
                 return False
-            sm = self._new
             # The new stretches: the nodes of each open one (its ends and new points) in order, pairwise.
             base = np.cumsum(n + 1) - (n + 1)
             last = base + n
@@ -252,19 +250,18 @@ class EdgeChecker:
             u0, u1, b0, b1, s0, s1 = nu[left], nu[left + 1], nb[left], nb[left + 1], ns[left], ns[left + 1]
         return False  # pragma: no cover - the depth guard (see MAX_LEVELS)
 
-    def _slacks_into(self, q_a: Array, t_a: float, dq: Array, dt: float, um: Array, bm: Array, order: Array,
-                     segment: ArrivalSegment | None, pairs: Array, keep: float) -> bool:
-        """Check the new points (fractions um of the motion's time, progress bm there) in `order`; their slacks
-        (len(um), len(pairs)) in um's order land in self._new. False at the first one that is not valid."""
+    def _new_slacks(self, q_a: Array, t_a: float, dq: Array, dt: float, um: Array, bm: Array, order: Array,
+                    segment: ArrivalSegment | None, pairs: Array, keep: float) -> Array | None:
+        """Check the new points (fractions um of the motion's time, progress bm there) in `order`: their slacks
+        (len(um), len(pairs)) in um's order, or None at the first one that is not valid."""
         b_check = bm[order]
         states = q_a + np.multiply.outer(b_check, dq) if segment is None else segment.positions(um[order])
         got = self.checker.slacks(states, t_a + um[order] * dt, stop_below=keep, pairs=pairs)
         if len(got) < len(order):
-            return False  # a state that is not valid (slacks stops there)
+            return None  # a state that is not valid (slacks stops there)
         sm = np.empty((len(um), len(pairs)))
         sm[order] = got
-        self._new = sm
-        return True
+        return sm
 
 
 def scenario_edge_checker(s: Scenario, checker: SceneChecker) -> EdgeChecker:

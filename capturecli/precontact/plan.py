@@ -50,7 +50,7 @@ from capturecli.precontact.timing import (
     Trajectory,
 )
 from capturecli.robot.mjcf import ARMS
-from capturecli.robot.model import load_dual_arm, palm_placement
+from capturecli.robot.model import DualArm, load_dual_arm, palm_placement
 from capturecli.robot.scene_conflicts import refuse_obstacle_hits
 from capturecli.scenario.env import control_times
 from capturecli.scenario.motion import Poses
@@ -153,7 +153,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
     cfg, lim = s.precontact, s.robot.limits
     T = s.phases.precontact_end_s if t_goal_s is None else t_goal_s
     v_max, a_max = edges.v_max, edges.a_max
-    _refuse_out_of_time(s, q0, q_T, T, v_max, a_max, t_goal_s is not None)
+    _refuse_out_of_time(q0, q_T, T, v_max, a_max, t_goal_s is not None)
     edges.deadline = deadline.at
     t0, cpu0, checks0 = time.perf_counter(), time.process_time(), edges.checker.checks
     trajectory, raw_waypoints, stats, attempts, path, doing = None, 0, None, 0, None, "planning"
@@ -213,11 +213,12 @@ def plan_precontact(s: Scenario, *, timeout_s: float = DEFAULT_TIMEOUT_S, on_ste
     deadline.check("building the collision model")
     _start_clear(checker, q0)
     step("pre-contact posture")
-    posture = precontact_posture(s, load_dual_arm(s.robot), checker, deadline)
+    arms = load_dual_arm(s.robot)
+    posture = precontact_posture(s, arms, checker, deadline)
     edges = scenario_edge_checker(s, checker)
     if cfg.arrival.mode == "moving":
         step("planning (moving arrival)")
-        path, arrival = _plan_moving(s, edges, checker, posture, q0, deadline, on_step)
+        path, arrival = _plan_moving(s, arms, edges, checker, posture, q0, deadline, on_step)
     else:
         arrival = None
         _refuse_blocked(s, checker, edges, posture.q_rad, T)
@@ -240,7 +241,7 @@ def plan_precontact(s: Scenario, *, timeout_s: float = DEFAULT_TIMEOUT_S, on_ste
     palms = palm_track(s, samples.q_rad, t)
     summary = _summary(s, posture, path, samples, edges.v_max, edges.a_max, report, checker.policy)
     if arrival is not None:
-        summary["arrival"] = _arrival_summary(s, arrival, posture, edges)
+        summary["arrival"] = _arrival_summary(arms, arrival, posture, edges)
     plan = PrecontactPlan(t, samples.q_rad, samples.qd_rad_s, samples.qdd_rad_s2, summary)
     return PrecontactResult(plan, trajectory, posture, palms, report, path.stats, path)
 
@@ -257,24 +258,29 @@ def _refuse_blocked(s: Scenario, checker: SceneChecker, edges: EdgeChecker, q_go
         raise _impossible(s, proof, edges.v_max, edges.a_max, t_goal_s)
 
 
-def _refuse_out_of_time(s: Scenario, q0: Array, q_T: Array, T_s: float, v_max: Array, a_max: Array,
-                        ride_start: bool) -> None:
-    """Infeasible when some joint cannot move from q0 to q_T from rest to rest in T_s s within its limits
-    (arrival.rest_to_rest_reach_rad), whatever the path: no planner or timeout can help."""
+def _out_of_time(q0: Array, q_T: Array, T_s: float, v_max: Array, a_max: Array, goal: str) -> str | None:
+    """Why no motion can take the joints from q0 to q_T from rest to rest in T_s s within their limits
+    (arrival.rest_to_rest_reach_rad), whatever the path; None if every joint can."""
     need = np.abs(np.asarray(q_T) - q0)
     can = rest_to_rest_reach_rad(T_s, v_max, a_max)
-    over = need - can
-    j = int(np.argmax(over))
-    if over[j] <= 1e-9:
-        return
+    j = int(np.argmax(need - can))
+    if need[j] - can[j] <= 1e-9:
+        return None
+    return (f"joint {j % 6 + 1} of the {ARMS[j // 6]} arm must move {need[j]:.3g} rad from its start to {goal} "
+            f"between t = 0 and {T_s:.3g} s, but from rest to rest it can move at most {can[j]:.3g} rad in that "
+            f"time (speed {v_max[j]:.3g} rad/s, acceleration {a_max[j]:.3g} rad/s^2)")
+
+
+def _refuse_out_of_time(q0: Array, q_T: Array, T_s: float, v_max: Array, a_max: Array, ride_start: bool) -> None:
+    """Infeasible when `_out_of_time` has a reason: no planner or timeout can help."""
     goal = "the moving arrival's ride start" if ride_start else "the pre-contact posture"
-    more = (" (a later ride start: a shorter precontact.arrival.ride_s)" if ride_start else "")
-    raise Infeasible(
-        f"impossible within the joint limits: joint {j % 6 + 1} of the {ARMS[j // 6]} arm must move "
-        f"{need[j]:.3g} rad from its start to {goal} between t = 0 and {T_s:.3g} s, but from rest to rest it can "
-        f"move at most {can[j]:.3g} rad in that time (speed {v_max[j]:.3g} rad/s, acceleration "
-        f"{a_max[j]:.3g} rad/s^2). No planner and no --timeout can change this: allow more time "
-        f"(phases.precontact_end_s{more}) or larger joint limits (robot.limits, precontact.speed_scale).")
+    reason = _out_of_time(q0, q_T, T_s, v_max, a_max, goal)
+    if reason is None:
+        return
+    more = " (a later ride start: a shorter precontact.arrival.ride_s)" if ride_start else ""
+    raise Infeasible(f"impossible within the joint limits: {reason}. No planner and no --timeout can change this: "
+                     f"allow more time (phases.precontact_end_s{more}) or larger joint limits (robot.limits, "
+                     "precontact.speed_scale).")
 
 
 def _arrival_problem(edges: EdgeChecker, checker: SceneChecker, segment: ArrivalSegment) -> str | None:
@@ -297,12 +303,11 @@ def _arrival_problem(edges: EdgeChecker, checker: SceneChecker, segment: Arrival
     return "closer than a clearance between its checked states"
 
 
-def _plan_moving(s: Scenario, edges: EdgeChecker, checker: SceneChecker, posture: PrecontactPosture, q0: Array,
-                 deadline: Deadline, on_step: StepCallback | None) -> tuple[PathPlan, MovingArrival]:
+def _plan_moving(s: Scenario, arms: DualArm, edges: EdgeChecker, checker: SceneChecker, posture: PrecontactPosture,
+                 q0: Array, deadline: Deadline, on_step: StepCallback | None) -> tuple[PathPlan, MovingArrival]:
     """The moving arrival: for each (ride, lead) of precontact.arrival.candidates() in turn, the ride start and its
     segment (moving_arrival.py), then the plan to the ride start; the first that plans. StageFailed lists why each
-    failed; Infeasible when the only candidate's ride start is provably out of time."""
-    arms = load_dual_arm(s.robot)
+    failed; Infeasible when every candidate's ride start is provably out of time."""
     tried: list[str] = []
     proven = 0  # candidates refused as impossible within the joint limits
     candidates = s.precontact.arrival.candidates(s.phases.precontact_end_s)
@@ -321,6 +326,11 @@ def _plan_moving(s: Scenario, edges: EdgeChecker, checker: SceneChecker, posture
             tried.append(f"{label}: the ride {problem}")
             continue
         seg = arrival.segment
+        late = _out_of_time(q0, seg.q_a_rad, seg.t_a_s, edges.v_max, edges.a_max, "the moving arrival's ride start")
+        if late is not None:
+            tried.append(f"{label}: {late}")
+            proven += 1
+            continue
         try:
             if len(candidates) == 1:
                 _refuse_blocked(s, checker, edges, seg.q_a_rad, seg.t_a_s)
@@ -328,12 +338,6 @@ def _plan_moving(s: Scenario, edges: EdgeChecker, checker: SceneChecker, posture
         except TimedOut as e:
             raise TimedOut(f"{e}" + (f" (before it, {len(tried)} rides failed: " + "; ".join(tried) + ")"
                                      if tried else "")) from None
-        except Infeasible as e:
-            if len(candidates) == 1:
-                raise
-            tried.append(f"{label}: {e.message.split(': ', 1)[-1].split('. No planner')[0]}")
-            proven += 1
-            continue
         except StageFailed as e:
             tried.append(f"{label}: {str(e).rstrip('.')}")
             continue
@@ -347,9 +351,8 @@ def _plan_moving(s: Scenario, edges: EdgeChecker, checker: SceneChecker, posture
     raise StageFailed("no moving arrival could be planned; " + "; ".join(tried) + f". {advice}.")
 
 
-def _arrival_summary(s: Scenario, arrival: MovingArrival, posture: PrecontactPosture, edges: EdgeChecker
+def _arrival_summary(arms: DualArm, arrival: MovingArrival, posture: PrecontactPosture, edges: EdgeChecker
                      ) -> dict[str, Any]:
-    arms = load_dual_arm(s.robot)
     seg = arrival.segment
     lin, ang = palm_twist_errors(arms, seg, arrival.palm_twist)
     return {

@@ -20,6 +20,27 @@ def _numeric(df: pd.DataFrame, names: list[str]) -> list[str]:
     return [n for n in names if n in df.columns and pd.api.types.is_numeric_dtype(df[n])]
 
 
+def _mark_on_floor(ax: plt.Axes, df: pd.DataFrame, x: str, **style: float) -> None:
+    """The infeasible and failed cases along the panel's floor, at their x (cases with no value to plot)."""
+    floor = ax.get_ylim()[0]
+    for status in ("infeasible", "failed"):
+        sub = df[df.status == status]
+        if len(sub):
+            m, c = STATUS_STYLE[status]
+            ax.plot(sub[x], [floor] * len(sub), m, c=c, label=status, **style)
+
+
+def _save_png(fig: plt.Figure, path: Path) -> Path:
+    """Write the figure atomically as PNG and close it."""
+    fig.tight_layout()
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format="png")
+    finally:
+        plt.close(fig)
+    return path
+
+
 def plot_panels(df: pd.DataFrame, x: str, metrics: list[str], path: Path, title: str) -> Path:
     """One panel per metric (a column, or a metric name matched as `{stage}.{name}`) against input x, the cases
     marked by status (ok: green dots joined; infeasible: red crosses; failed: black squares, with the value
@@ -43,12 +64,7 @@ def plot_panels(df: pd.DataFrame, x: str, metrics: list[str], path: Path, title:
         if y.notna().any() and set(y.dropna().unique()) <= {0.0, 1.0}:  # a yes/no metric (success)
             ax.set_ylim(-0.15, 1.15)
     for ax in axes[:, 0]:  # cases with no value (a stage before failed): marked along each panel's floor
-        floor = ax.get_ylim()[0]
-        for status in ("infeasible", "failed"):
-            sub = d[d.status == status]
-            if len(sub):
-                m, c = STATUS_STYLE[status]
-                ax.plot(sub[x], [floor] * len(sub), m, c=c, ms=8, alpha=0.6, label=status)
+        _mark_on_floor(ax, d, x, ms=8, alpha=0.6)
     xs = pd.to_numeric(d[x], errors="coerce")
     if xs.min() > 0 and xs.max() > 20 * xs.min():  # decades of the input: a log axis
         axes[-1, 0].set_xscale("log")
@@ -57,13 +73,7 @@ def plot_panels(df: pd.DataFrame, x: str, metrics: list[str], path: Path, title:
     handles, labels = axes[0, 0].get_legend_handles_labels()
     by_label = dict(zip(labels, handles, strict=True))
     axes[0, 0].legend(by_label.values(), by_label.keys(), fontsize=8, loc="best")
-    fig.tight_layout()
-    try:
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, format="png")
-    finally:
-        plt.close(fig)
-    return path
+    return _save_png(fig, path)
 
 
 def plot_results(df: pd.DataFrame, input_names: list[str], metric: str | None, path: Path, title: str) -> Path:
@@ -91,11 +101,7 @@ def plot_results(df: pd.DataFrame, input_names: list[str], metric: str | None, p
             ok = df[df.status == "ok"].sort_values(x)
             ax.plot(ok[x], ok[metric], "o-", c="tab:green", label=f"{metric} (ok)")
             ax.set_ylabel(metric)
-        for status in ("infeasible", "failed"):
-            sub = df[df.status == status]
-            if len(sub):
-                m, c = STATUS_STYLE[status]
-                ax.plot(sub[x], [ax.get_ylim()[0]] * len(sub), m, c=c, ms=9, label=status)
+        _mark_on_floor(ax, df, x, ms=9)
         ax.set_xlabel(x)
     else:
         counts = df.status.value_counts()
@@ -104,10 +110,4 @@ def plot_results(df: pd.DataFrame, input_names: list[str], metric: str | None, p
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, frameon=False)
-    fig.tight_layout()
-    try:
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, format="png")
-    finally:
-        plt.close(fig)
-    return path
+    return _save_png(fig, path)

@@ -56,6 +56,7 @@ def test_local_processes_and_dask_localcluster_agree(tmp_path: Path) -> None:
         dask = run_sweep(sweep, tmp_path / "dask", dask_address=cluster.scheduler_address)
     assert list(local.table.status) == ["ok", "infeasible", "failed"]
     assert "invalid scenario" in local.table.error.iloc[2]
+    assert "Value error" not in local.table.error.iloc[2] and ": :" not in local.table.error.iloc[2]  # the field
     assert local.counts == {"ok": 1, "infeasible": 1, "failed": 1}
     # The row holds what the optimiser gives for that case's scenario, computed here directly.
     from capturecli.postcontact import optimise_postcontact
