@@ -38,14 +38,24 @@ def _site_in_body(m: mujoco.MjModel, site: int) -> tuple[Array, Array]:
     return m.site_pos[site].copy(), R.reshape(3, 3)
 
 
+def _subtree_com_in_body(m: mujoco.MjModel, body: int) -> Array:
+    """The centre of mass of `body` and every body below it, in `body`'s frame (m). A palm's subtree hangs on
+    it rigidly (a hand's fingers are locked joints folded into fixed bodies), so any configuration gives it."""
+    d = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    return d.xmat[body].reshape(3, 3).T @ (d.subtree_com[body] - d.xpos[body])
+
+
 def palm_payload(scene: MjScene, arm: str) -> PalmPayload:
-    """The palm body below `arm`'s wrist sensor, from the compiled MuJoCo model."""
+    """What hangs below `arm`'s wrist sensor (the palm body and every body fixed below it), from the compiled
+    MuJoCo model."""
     m = scene.model
-    body = m.body(f"{arm}_palm_link").id
+    body = scene.palm_bodies[arm]
     p_ft, R_ft = _site_in_body(m, m.site(f"{arm}_ft").id)
     p_palm, R_palm = _site_in_body(m, scene.palm_site[arm])
-    com, p = R_ft.T @ (m.body_ipos[body] - p_ft), R_ft.T @ (p_palm - p_ft)
-    return PalmPayload(float(m.body_mass[body]), com, p, R_ft.T @ R_palm, skew(p), skew(com - p))
+    com, p = R_ft.T @ (_subtree_com_in_body(m, body) - p_ft), R_ft.T @ (p_palm - p_ft)
+    return PalmPayload(float(m.body_subtreemass[body]), com, p, R_ft.T @ R_palm, skew(p), skew(com - p))
 
 
 def palm_wrench_from_sensor(force_n: Array, torque_nm: Array, R_world_ft: Array, payload: PalmPayload,

@@ -96,10 +96,8 @@ def log_static_poses(sender: ColumnSender, scene: MjScene, bodies: list[int], po
 
 
 def robot_bodies(scene: MjScene) -> list[int]:
-    """Bodies of the robot tree (below the root body `robot`, which is fixed), including the arm bases."""
-    m = scene.model
-    root = m.body("robot").id
-    return [b for b in range(m.nbody) if m.body_rootid[b] == root]
+    """Bodies of the robot, including the fixed ones (arm bases, a humanoid's locked torso)."""
+    return list(scene.robot_bodies)
 
 
 def scene_bodies(scene: MjScene) -> list[int]:

@@ -1,7 +1,8 @@
-"""The dual-UR5 kinematic/dynamic model in pinocchio, loaded from the project's MJCF.
+"""The scenario's dual-arm robot in pinocchio: the built-in dual UR5 (the project's MJCF) or a robot file's.
 
-Configuration q (12,) = [q_left (6), q_right (6)] in joint order shoulder_pan ... wrist_3; pinocchio's
-q, v and MuJoCo's robot qpos, qvel share this order (tests check it).
+Configuration q (n_left + n_right,) = [q_left, q_right], each arm base to palm (the dual UR5: 6 + 6 in joint
+order shoulder_pan ... wrist_3). The stages reach MuJoCo's joints through MjScene's address arrays, in the
+same order (tests check it).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING, Literal
 
+import numpy as np
 import pinocchio as pin
 
 from capturecli.robot import ur5
@@ -30,18 +32,49 @@ _PIN_FRAMES = {
 
 
 @dataclass(frozen=True)
+class JointLimitArrays:
+    """Both arms' joint limits over q = [left, right] (rad, rad/s, rad/s^2, N m)."""
+
+    position_min_rad: Array
+    position_max_rad: Array
+    velocity_max_rad_s: Array
+    acceleration_max_rad_s2: Array
+    effort_max_nm: Array
+
+    def of(self, sl: slice) -> JointLimitArrays:
+        """The limits of the joints in q[sl] (one arm's)."""
+        return JointLimitArrays(self.position_min_rad[sl], self.position_max_rad[sl], self.velocity_max_rad_s[sl],
+                                self.acceleration_max_rad_s2[sl], self.effort_max_nm[sl])
+
+
+@dataclass(frozen=True)
 class DualArm:
-    """The pinocchio model of both arms and the indices that name its parts."""
+    """The pinocchio model of both arms and the indices that name its parts.
+
+    mjcf: the robot's MuJoCo model as the stages use it (robot/stage_model.py's conventions: per arm a site
+    `{arm}_palm` at the palm face, z out of it, a site `{arm}_ft` with sensors `{arm}_ft_force`, `{arm}_ft_torque`
+    at the wrist, a geom `{arm}_palm_plate`, a servo `{joint}_servo` per joint)."""
 
     model: pin.Model
     mjcf: str
-    palm_frame: dict[str, int]  # pinocchio frame id of site `{arm}_palm`, by arm
-    ft_frame: dict[str, int]  # pinocchio frame id of site `{arm}_ft`, by arm
-    q_slice: dict[str, slice]  # where each arm's 6 joints sit in q (12,)
+    palm_frame: dict[str, int]  # pinocchio frame id of the palm face (site `{arm}_palm`), by arm
+    ft_frame: dict[str, int]  # pinocchio frame id of the wrist sensor (site `{arm}_ft`), by arm
+    q_slice: dict[str, slice]  # where each arm's joints sit in q
+    joint_names: dict[str, tuple[str, ...]]  # each arm's joints, base to palm (MuJoCo's and pinocchio's names)
+    limits: JointLimitArrays  # over the whole q
+    name: str = "dual_ur5"  # the robot: dual_ur5, or the robot file's `name`
 
     @property
     def nq(self) -> int:
         return self.model.nq
+
+    def n_joints(self, arm: str) -> int:
+        """Joints of one arm."""
+        sl = self.q_slice[arm]
+        return sl.stop - sl.start
+
+    def arm_limits(self, arm: str) -> JointLimitArrays:
+        return self.limits.of(self.q_slice[arm])
 
     def new_data(self) -> pin.Data:
         return self.model.createData()
@@ -62,7 +95,15 @@ class DualArm:
 
 
 def arm_joint_names(arm: str) -> list[str]:
+    """The dual UR5's joint names of one arm (a robot file's: DualArm.joint_names)."""
     return [f"{arm}_{j}" for j in ur5.JOINT_NAMES]
+
+
+def ur5_limit_arrays(robot: RobotConfig) -> JointLimitArrays:
+    """The dual UR5's limits (the scenario's `robot.limits`, the same for both arms) over q."""
+    lim = robot.limits
+    return JointLimitArrays(*(np.tile(np.asarray(getattr(lim, f), dtype=float), 2) for f in (
+        "position_min_rad", "position_max_rad", "velocity_max_rad_s", "acceleration_max_rad_s2", "effort_max_nm")))
 
 
 def _load_mjcf(xml: str, with_collision: bool) -> tuple[pin.Model, pin.GeometryModel | None]:
@@ -82,12 +123,17 @@ def _collision_from_mjcf_text(xml: str) -> tuple[pin.Model, pin.GeometryModel]:
 
 def load_collision_model(robot: RobotConfig) -> tuple[pin.Model, pin.GeometryModel]:
     """The pinocchio model and a fresh copy of its collision geometry (the robot's capsules, for coal)."""
-    model, geom = _collision_from_mjcf_text(dual_arm_mjcf(robot))
+    model, geom = _collision_from_mjcf_text(robot_mjcf(robot))
     return model, geom.copy()
 
 
+def robot_mjcf(robot: RobotConfig) -> str:
+    """The MuJoCo model text of the scenario's robot (see DualArm.mjcf)."""
+    return load_dual_arm(robot).mjcf if not robot.is_dual_ur5 else dual_arm_mjcf(robot)
+
+
 @lru_cache(maxsize=16)
-def _from_mjcf_text(xml: str) -> DualArm:
+def _from_mjcf_text(xml: str, limits_key: tuple[tuple[float, ...], ...]) -> DualArm:
     model, _ = _load_mjcf(xml, with_collision=False)
     names = [model.names[i] for i in range(1, model.njoints)]
     expected = arm_joint_names("left") + arm_joint_names("right")
@@ -99,16 +145,26 @@ def _from_mjcf_text(xml: str) -> DualArm:
         palm_frame={a: model.getFrameId(f"{a}_palm") for a in ARMS},
         ft_frame={a: model.getFrameId(f"{a}_ft") for a in ARMS},
         q_slice={"left": slice(0, 6), "right": slice(6, 12)},
+        joint_names={a: tuple(arm_joint_names(a)) for a in ARMS},
+        limits=JointLimitArrays(*(np.array(v) for v in limits_key)),
     )
 
 
 def load_dual_arm(robot: RobotConfig) -> DualArm:
-    """Build (and cache) the pinocchio model of the scenario's robot."""
-    return _from_mjcf_text(dual_arm_mjcf(robot))
+    """Build (and cache) the pinocchio model of the scenario's robot: the dual UR5 the section describes, or
+    its robot file's (robot/stage_model.py). Raises BadInput for a robot file that does not load."""
+    if not robot.is_dual_ur5:
+        from capturecli.robot.stage_model import dual_arm_of_robot_file
+
+        return dual_arm_of_robot_file(robot.model)
+    lim = ur5_limit_arrays(robot)
+    key = tuple(tuple(float(x) for x in getattr(lim, f)) for f in (
+        "position_min_rad", "position_max_rad", "velocity_max_rad_s", "acceleration_max_rad_s2", "effort_max_nm"))
+    return _from_mjcf_text(dual_arm_mjcf(robot), key)
 
 
 def palm_placement(arm_model: DualArm, data: pin.Data, q: Array, arm: str) -> pin.SE3:
-    """World placement T_W_palm of one palm (site `{arm}_palm`: z out of the palm face) at q (12,)."""
+    """World placement T_W_palm of one palm (site `{arm}_palm`: z out of the palm face) at q (nq,)."""
     pin.framesForwardKinematics(arm_model.model, data, q)
     return data.oMf[arm_model.palm_frame[arm]].copy()
 
@@ -116,7 +172,7 @@ def palm_placement(arm_model: DualArm, data: pin.Data, q: Array, arm: str) -> pi
 def palm_jacobian(
     arm_model: DualArm, data: pin.Data, q: Array, arm: str, frame: ReferenceFrame = "local"
 ) -> Array:
-    """6x6 Jacobian of one palm with respect to that arm's own joints, [linear; angular].
+    """6 x n Jacobian of one palm with respect to that arm's own n joints, [linear; angular].
 
     frame="local": the palm's twist in its own frame (paper's J_a, J_b as used in eq 2);
     "world": pinocchio's spatial velocity in the world frame; "local_world_aligned": the palm origin's

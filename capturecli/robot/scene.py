@@ -22,8 +22,8 @@ from typing import TYPE_CHECKING
 import mujoco
 import numpy as np
 
-from capturecli.robot.mjcf import ARMS, ENV_BIT, OBJECT_BIT, ROBOT_BIT, dual_arm_mjcf
-from capturecli.robot.model import arm_joint_names
+from capturecli.robot.mjcf import ARMS, ENV_BIT, OBJECT_BIT, ROBOT_BIT
+from capturecli.robot.model import load_dual_arm
 from capturecli.scenario.env import object_pose_riding, object_twist_riding
 from capturecli.spatial import Array, quat_wxyz_from_rotation
 
@@ -55,9 +55,9 @@ class MjScene:
     """A compiled MuJoCo model of one scenario and the addresses of its parts."""
 
     model: mujoco.MjModel
-    robot_qpos: Array  # (12,) int: qpos addresses of the robot joints, left then right
-    robot_dof: Array  # (12,) int: dof addresses of the robot joints
-    robot_actuators: Array  # (12,) int: the joint servos
+    robot_qpos: Array  # (nq,) int: qpos addresses of the robot joints, left then right (DualArm's q order)
+    robot_dof: Array  # (nq,) int: dof addresses of the robot joints
+    robot_actuators: Array  # (nq,) int: the joint servos
     object_body: int
     object_qpos: int  # first of 7 (position, quaternion wxyz)
     object_dof: int  # first of 6 (linear velocity in world, angular velocity in body frame)
@@ -70,6 +70,8 @@ class MjScene:
     ft_torque_adr: dict[str, int]
     robot_geoms: frozenset[int]
     palm_geoms: dict[str, int]
+    robot_bodies: tuple[int, ...]  # the robot's bodies (the world body excluded)
+    palm_bodies: dict[str, int]  # the body each palm plate is on (below its wrist sensor)
 
     def new_data(self) -> mujoco.MjData:
         return mujoco.MjData(self.model)
@@ -98,7 +100,8 @@ def build_scene(
     or geoms. object_com_m: the object's centre of mass in frame O (default: its centroid; a simulated truth
     may differ, scenario/world.py).
     """
-    spec = mujoco.MjSpec.from_string(dual_arm_mjcf(s.robot))
+    arms = load_dual_arm(s.robot)
+    spec = mujoco.MjSpec.from_string(arms.mjcf)
     opt = spec.option
     opt.timestep = s.simulation.timestep_s
     opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
@@ -111,7 +114,8 @@ def build_scene(
     opt.gravity = [0.0, 0.0, -s.postcontact.gravity_m_s2 if s.postcontact.gravity else 0.0]
     fr = s.object.friction
     palm_friction = [fr.mu, fr.mu_torsion_m, 0.0001]
-    robot_body_names = {b.name for b in spec.bodies if b.name not in ("world", "robot")}
+    robot_body_names = {b.name for b in spec.bodies if b.name != "world"}
+    robot_world_geoms = {g.name for g in spec.worldbody.geoms}  # fixed robot parts hung on the world body
     for b in spec.bodies:
         if b.name in robot_body_names:
             b.gravcomp = ROBOT_GRAVITY_COMPENSATION
@@ -155,26 +159,23 @@ def build_scene(
     if edit_spec is not None:
         edit_spec(spec)
     # Touch sensors `{arm}_palm_touch`: the palm plate's total normal contact force, every physics step.
-    for b in spec.bodies:
-        if b.name.endswith("_palm_link"):
-            arm = b.name[: -len("_palm_link")]
-            plate = next(g for g in spec.geoms if g.name == f"{arm}_palm_plate")
-            b.add_site(name=f"{arm}_palm_touch_zone", type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=plate.pos,
-                       size=[plate.size[0] * 1.05, plate.size[1] * 3.0, 0], group=4)
-            spec.add_sensor(name=f"{arm}_palm_touch", type=mujoco.mjtSensor.mjSENS_TOUCH,
-                            objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{arm}_palm_touch_zone")
+    for arm in ARMS:
+        plate = spec.geom(f"{arm}_palm_plate")
+        plate.parent.add_site(name=f"{arm}_palm_touch_zone", type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=plate.pos,
+                              quat=plate.quat, size=[plate.size[0] * 1.05, plate.size[1] * 3.0, 0], group=4)
+        spec.add_sensor(name=f"{arm}_palm_touch", type=mujoco.mjtSensor.mjSENS_TOUCH,
+                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{arm}_palm_touch_zone")
     m = spec.compile()
-    jid = [m.joint(n).id for arm in ARMS for n in arm_joint_names(arm)]
-    geom_body = m.geom_bodyid
-    robot_root = m.body("robot").id
-    robot_geoms = frozenset(
-        int(g) for g in range(m.ngeom) if m.body_rootid[geom_body[g]] == robot_root
-    )
+    jid = [m.joint(n).id for arm in ARMS for n in arms.joint_names[arm]]
+    bodies = tuple(m.body(n).id for n in sorted(robot_body_names))
+    in_robot = set(bodies)
+    robot_geoms = frozenset(int(g) for g in range(m.ngeom) if int(m.geom_bodyid[g]) in in_robot
+                            or (m.geom_bodyid[g] == 0 and m.geom(g).name in robot_world_geoms))
     return MjScene(
         model=m,
         robot_qpos=np.array([m.jnt_qposadr[j] for j in jid]),
         robot_dof=np.array([m.jnt_dofadr[j] for j in jid]),
-        robot_actuators=np.array([m.actuator(f"{n}_servo").id for arm in ARMS for n in arm_joint_names(arm)]),
+        robot_actuators=np.array([m.actuator(f"{n}_servo").id for arm in ARMS for n in arms.joint_names[arm]]),
         object_body=m.body("object").id,
         object_qpos=int(m.jnt_qposadr[m.joint("object_free").id]),
         object_dof=int(m.jnt_dofadr[m.joint("object_free").id]),
@@ -187,6 +188,8 @@ def build_scene(
         ft_torque_adr={a: int(m.sensor_adr[m.sensor(f"{a}_ft_torque").id]) for a in ARMS},
         robot_geoms=robot_geoms,
         palm_geoms={a: m.geom(f"{a}_palm_plate").id for a in ARMS},
+        robot_bodies=tuple(sorted(bodies)),
+        palm_bodies={a: int(m.geom_bodyid[m.geom(f"{a}_palm_plate").id]) for a in ARMS},
     )
 
 
@@ -217,7 +220,7 @@ def set_env(scene: MjScene, data: mujoco.MjData, s: Scenario, t_s: float, *, pla
 
 
 def set_robot(scene: MjScene, data: mujoco.MjData, q: Array, qd: Array | None = None) -> None:
-    """Set the robot's joint angles (12,) and optionally speeds (12,)."""
+    """Set the robot's joint angles (nq,) and optionally speeds (nq,), in DualArm's q order."""
     data.qpos[scene.robot_qpos] = q
     if qd is not None:
         data.qvel[scene.robot_dof] = qd

@@ -40,6 +40,9 @@ MAX_OBSTACLES = 16
 MAX_SEED = 2**32 - 1  # OMPL and numpy take any seed up to here (the planner adds retry strides to it)
 Face = Literal["+x", "-x", "+y", "-y", "+z", "-z"]
 Joint6 = Annotated[list[float], Field(min_length=6, max_length=6)]
+# One arm's joint angles: as many as the robot's arm has (6 to 16: robot/description.py's bounds).
+JointAngles = Annotated[list[float], Field(min_length=6, max_length=16)]
+DUAL_UR5 = "dual_ur5"
 
 
 # --------------------------------------------------------------------------------------------- robot
@@ -64,16 +67,25 @@ class JointLimits(Model):
 
 
 class ArmConfig(Model):
-    """One arm: where its base sits in the world and its joint angles at t = 0."""
+    """One arm: where its base sits in the world (dual_ur5 only: a robot file places its own arms) and its
+    joint angles at t = 0, base to palm (as many as the arm has joints)."""
 
-    base: Pose
-    q_init_rad: Joint6
+    base: Pose | None = None
+    q_init_rad: JointAngles
+
+
+# Fields only the built-in dual UR5 reads; a robot file gives its own (robot/description.py).
+_DUAL_UR5_ONLY = ("limits", "palm_radius_m", "palm_thickness_m", "ft_sensor_length_m")
 
 
 class RobotConfig(Model):
-    """The dual-arm robot. `left` is arm a, `right` is arm b of the paper when `master` is left."""
+    """The dual-arm robot. `left` is arm a, `right` is arm b of the paper when `master` is left.
 
-    model: Literal["dual_ur5"] = "dual_ur5"
+    model: `dual_ur5` (the default: two UR5s built from this section's bases, limits and palm) or a robot file
+    (docs/robots.md): a shipped robot's name (`valkyrie`, `ur5_pair`) or a path to a robot YAML, relative to
+    the working folder. A robot file carries its own bases, limits and palms."""
+
+    model: Annotated[str, Field(min_length=1, max_length=4096)] = DUAL_UR5
     master: ArmName = "left"
     left: ArmConfig
     right: ArmConfig
@@ -82,10 +94,30 @@ class RobotConfig(Model):
     palm_thickness_m: PositiveFloat = 0.01
     ft_sensor_length_m: PositiveFloat = 0.0375
 
+    @property
+    def is_dual_ur5(self) -> bool:
+        return self.model == DUAL_UR5
+
     @model_validator(mode="after")
     def _initial_within_limits(self) -> RobotConfig:
+        if not self.is_dual_ur5:  # the robot file's joints and limits: scenario/robot_checks.py
+            for arm in ("left", "right"):
+                if getattr(self, arm).base is not None:
+                    raise ValueError(f"{arm}.base: the robot file {self.model!r} places its arms; a base is given "
+                                     "only with model: dual_ur5 (move the robot in its file)")
+            given = [f for f in _DUAL_UR5_ONLY if f in self.model_fields_set]
+            if given:
+                raise ValueError(f"{', '.join(given)}: only model: dual_ur5 reads these; the robot file "
+                                 f"{self.model!r} gives its own limits and palms")
+            return self
         lo, hi = self.limits.position_min_rad, self.limits.position_max_rad
         for arm in ("left", "right"):
+            if getattr(self, arm).base is None:
+                raise ValueError(f"{arm}.base is required with model: dual_ur5 (where the arm's base sits in the "
+                                 "world)")
+            if len(getattr(self, arm).q_init_rad) != 6:
+                raise ValueError(f"{arm}.q_init_rad: a UR5 arm has 6 joints, got "
+                                 f"{len(getattr(self, arm).q_init_rad)} angles")
             q = getattr(self, arm).q_init_rad
             for i, qi in enumerate(q):
                 if not lo[i] <= qi <= hi[i]:
