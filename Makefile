@@ -10,7 +10,7 @@ DEFAULT_SCENARIO := scenarios/paper_va_5kg.yaml
 # Scenarios the whole pipeline runs on (the V-B family is an optimisation study: the arms cannot follow a box
 # at 1 m/s through the contact phase).
 PIPELINE_SCENARIOS := paper_va_5kg paper_fig7_10kg_004 paper_fig7_10kg_010 fast_fig7_12kg_040 zero_g_free_20kg_030 \
-	obstacles_crossing obstacles_gate
+	obstacles_crossing obstacles_gate valkyrie_va_5kg valkyrie_obstacles
 
 .PHONY: setup test demo lint bench paper pipelines schema clean FORCE
 

@@ -62,14 +62,14 @@ def _joint_space(lower: np.ndarray, upper: np.ndarray) -> ob.RealVectorStateSpac
 def plan_baseline(s: Scenario, checker: SceneChecker, q_goal_rad: np.ndarray, *, timeout_s: float, seed: int
                   ) -> BaselineRun:
     """RRT-Connect from (q_init, 0) to (q_goal, T) with fixed linear steps (see the module docstring)."""
-    lim, cfg = s.robot.limits, s.precontact
+    lim, cfg = checker.arms.limits, s.precontact
     T = s.phases.precontact_end_s
-    q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
-    v_max = np.tile(lim.velocity_max_rad_s, 2) * cfg.speed_scale
+    q0 = s.robot.q_init_rad
+    v_max = lim.velocity_max_rad_s * cfg.speed_scale
     n = len(q0)
     ou.setLogLevel(ou.LOG_NONE)
     ou.RNG.setSeed(int(seed) + 1)
-    joints = _joint_space(np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2))
+    joints = _joint_space(lim.position_min_rad, lim.position_max_rad)
     space = ob.SpaceTimeStateSpace(joints, float(np.linalg.norm(v_max)), cfg.time_weight)
     space.setTimeBounds(0.0, T)
     si = ob.SpaceInformation(space)

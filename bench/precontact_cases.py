@@ -102,5 +102,7 @@ CASES = [
     Case("turning_platform", "the platform turns 0.3 rad", _shipped("turning_platform")),
     Case("right_master", "obstacles_crossing, right arm master", _variant("obstacles_crossing.yaml", "right_master",
                                                                           _right_master)),
+    Case("valkyrie_va_5kg", "Valkyrie (7 + 7 joints), the Fig 5 case", _shipped("valkyrie_va_5kg")),
+    Case("valkyrie_obstacles", "Valkyrie, a drone and a crane hook in the way", _shipped("valkyrie_obstacles")),
     Case("late_opening", "the target is free 0.1 s before T", _shipped("obstacles_late_opening"), solvable=False),
 ]

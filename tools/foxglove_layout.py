@@ -6,12 +6,18 @@ extra (`pip install -e '.[layout]'`), or any venv that has it, e.g.
     python -m venv /tmp/fxvenv && /tmp/fxvenv/bin/pip install foxglove-sdk
     /tmp/fxvenv/bin/python tools/foxglove_layout.py            # rewrites foxglove/capture.layout.json
 
+The shipped layout's joint panels are the dual UR5's (6 + 6 joints). For a robot file's robot (its joints by
+name and count), run it where capturecli is installed too:
+
+    .venv/bin/python tools/foxglove_layout.py --robot valkyrie -o valkyrie.layout.json
+
 The generated JSON is committed; tests/replay/test_foxglove_layout.py checks that every topic and field it
 plots exists in artifacts the stages write.
 """
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 import foxglove.layouts as fl
@@ -68,10 +74,15 @@ def force_plots() -> fl.SplitContainer:
     return split("column", (3, relative), (3, palms), (3, tracking), (1, phase))
 
 
-def joint_plots(topic: str, field: str, unit: str) -> fl.SplitContainer:
+UR5_JOINTS = {arm: [f"{arm} joint {j + 1}" for j in range(6)] for arm in ("left", "right")}
+
+
+def joint_plots(topic: str, field: str, unit: str, joints: dict[str, list[str]]) -> fl.SplitContainer:
+    """One panel per arm, a series per joint (q index: the left arm's joints, then the right's)."""
+    first = {"left": 0, "right": len(joints["left"])}
     return split("column", *[(1, plot(f"{arm} arm {field} ({topic})", [
-        series(f"{topic}.{field}[{6 * a + j}]", f"{arm} joint {j + 1} ({unit})") for j in range(6)], unit))
-        for a, arm in enumerate(("left", "right"))])
+        series(f"{topic}.{field}[{first[arm] + j}]", f"{name} ({unit})") for j, name in enumerate(joints[arm])],
+        unit)) for arm in ("left", "right")])
 
 
 def postcontact_plots() -> fl.SplitContainer:
@@ -86,10 +97,10 @@ def postcontact_plots() -> fl.SplitContainer:
     return split("column", (1, pos), (1, forces), (1, ramp))
 
 
-def layout() -> fl.Layout:
+def layout(joints: dict[str, list[str]] = UR5_JOINTS) -> fl.Layout:
     right = tabs(("forces & tracking", force_plots()),
-                 ("joints (simulation)", joint_plots("/sim/joints", "q_rad", "rad")),
-                 ("joints (plan)", joint_plots("/plan/joints", "q_rad", "rad")),
+                 ("joints (simulation)", joint_plots("/sim/joints", "q_rad", "rad", joints)),
+                 ("joints (plan)", joint_plots("/plan/joints", "q_rad", "rad", joints)),
                  ("post-contact", postcontact_plots()),
                  ("events", fl.RawMessagesPanel(title="events", config=fl.RawMessagesConfig(
                      topic_path="/sim/events", expansion="all"))))
@@ -97,9 +108,20 @@ def layout() -> fl.Layout:
 
 
 def main() -> None:
-    OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(layout().to_json() + "\n")
-    print(f"wrote {OUT}")
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--robot", help="a robot file or shipped robot name: its joints in the joint panels")
+    ap.add_argument("-o", "--output", type=Path, default=None, help=f"layout to write (default {OUT})")
+    args = ap.parse_args()
+    joints = UR5_JOINTS
+    if args.robot:
+        from capturecli.robot.stage_model import dual_arm_of_robot_file
+
+        arms = dual_arm_of_robot_file(args.robot)
+        joints = {arm: list(arms.joint_names[arm]) for arm in ("left", "right")}
+    out = args.output or OUT
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(layout(joints).to_json() + "\n")
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -24,6 +24,7 @@ from mcap_protobuf.decoder import DecoderFactory
 
 from capturecli import __version__
 from capturecli.artifacts.digest import ContentDigest, text_sha256
+from capturecli.artifacts.joints import ROBOT_METADATA, JointLayout, layout_from_metadata
 from capturecli.artifacts.kinds import KINDS, ArtifactKind
 from capturecli.artifacts.writer import (
     CAPTURE_METADATA,
@@ -64,6 +65,7 @@ class Artifact:
     start_s: float
     end_s: float
     inputs_hash: str = ""  # hash of the scenario fields its stage reads ('' in files without it)
+    joints: JointLayout | None = None  # the robot's joints as recorded (artifacts.joints; None: none recorded)
     _records: _Scan | None = field(default=None, repr=False, compare=False)
 
     def fits(self, scenario: Scenario) -> bool:
@@ -346,5 +348,6 @@ def open_artifact(
         start_s=scan.start_ns * 1e-9,
         end_s=scan.end_ns * 1e-9,
         inputs_hash=cap.get("inputs_hash", ""),
+        joints=layout_from_metadata(meta.get(ROBOT_METADATA), str(p)),
         _records=scan,
     )

@@ -44,12 +44,13 @@ class BodyTrack(NamedTuple):
     quat_wxyz: Array
 
 
-def _rgba(body: str) -> tuple[float, float, float, float]:
+def _rgba(body: str, palm: bool = False) -> tuple[float, float, float, float]:
+    """A body's colour by its name; `palm`: a palm plate's body (a robot file's may be named otherwise)."""
     if body.startswith("obstacle_"):
         return _RGBA["obstacle"]
     if body in ("object", "platform"):
         return _RGBA[body]
-    return _RGBA["palm"] if "palm" in body else _RGBA["robot"]
+    return _RGBA["palm"] if palm or "palm" in body else _RGBA["robot"]
 
 
 def _pose(p: Array, q_wxyz: Array) -> Pose:
@@ -61,6 +62,7 @@ def body_entities(scene: MjScene) -> list[SceneEntity]:
     """One frame-locked entity per body with geometry (the world's floor left out), in the body's frame."""
     m = scene.model
     out: dict[int, SceneEntity] = {}
+    palms = set(scene.palm_bodies.values())
     for g in range(m.ngeom):
         b = int(m.geom_bodyid[g])
         if b == 0:
@@ -70,7 +72,7 @@ def body_entities(scene: MjScene) -> list[SceneEntity]:
         kind, size = m.geom_type[g], m.geom_size[g]
         pos, quat = m.geom_pos[g], m.geom_quat[g]
         r, h = float(size[0]), float(size[1])
-        c = dict(zip("rgba", _rgba(name), strict=True))
+        c = dict(zip("rgba", _rgba(name, b in palms), strict=True))
         if name == "platform":  # a platform that is no body (platform.solid: false) is translucent in the model
             c["a"] = min(c["a"], float(m.geom_rgba[g, 3]))
         if kind == mujoco.mjtGeom.mjGEOM_CAPSULE:  # no capsule primitive: a cylinder and two end spheres
@@ -100,15 +102,17 @@ def body_frames(scene: MjScene, s: Scenario, t_s: Array, q_rad: Array | None = N
                 object_track: BodyTrack | None = None, platform_track: BodyTrack | None = None
                 ) -> tuple[list[str], Array, Array]:
     """Names of the frames (the bodies but the world, then the palm sites) and their world positions
-    (n, k, 3) and quaternions [w, x, y, z] (n, k, 4) at t_s: the robot at q_rad (n, 12) (None: q_init
+    (n, k, 3) and quaternions [w, x, y, z] (n, k, 4) at t_s: the robot at q_rad (n, nq) (None: q_init
     throughout), the box and platform on their tracks (None: env(t), the box riding the platform), the
-    obstacles at env(t)."""
+    obstacles at env(t). Raises ValueError if q_rad is not (n, nq) of the scene's robot."""
     m = scene.model
     d = mujoco.MjData(m)
     t = np.asarray(t_s, dtype=float)
-    n = len(t)
-    q = np.broadcast_to(np.r_[s.robot.arm("left").q_init_rad, s.robot.arm("right").q_init_rad], (n, 12)) \
-        if q_rad is None else np.asarray(q_rad, dtype=float)
+    n, nq = len(t), len(scene.robot_qpos)
+    q = np.broadcast_to(np.asarray(s.robot.q_init_rad, dtype=float), (n, nq)) if q_rad is None \
+        else np.asarray(q_rad, dtype=float)
+    if q.shape != (n, nq):
+        raise ValueError(f"q_rad must be ({n}, {nq}) (the robot's joints at each sample), got {q.shape}")
     free = {scene.platform_qpos: platform_track or _env_track(s.platform.motion.pose_at(t)),
             scene.object_qpos: object_track or _env_track(object_pose_riding(s, t))}
     mocap = {scene.obstacle_mocap[o.name]: _env_track(o.motion.pose_at(t)) for o in s.obstacles}

@@ -6,7 +6,8 @@ palm origin (site `{arm}_palm`) in its palm frame; the relative force, its targe
 the relative pose error in the master palm frame (the paper's frame a); the master pose error in the master
 palm frame. Controller fields have no value before the end of pre-contact (the plan is followed
 open-loop): `/sim/box_desired`, `/sim/relative_force` and `/sim/errors` start when they have values (the
-reader fills the rows before with NaN). `/scene` and `/tf` hold the 3D view (artifacts.scene_view).
+reader fills the rows before with NaN). `/sim/joints` holds the robot's nq joints, [left, right], each arm base to
+palm (artifacts.joints). `/scene` and `/tf` hold the 3D view (artifacts.scene_view).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from capturecli.artifacts.joints import artifact_layout, check_joint_arrays, check_joint_columns
 from capturecli.artifacts.kinds import SIMULATION_LOG
 from capturecli.artifacts.messages import BodyState, message_type
 from capturecli.artifacts.precontact_plan import PalmPoses
@@ -42,6 +44,8 @@ PHASE_TOPIC = "/sim/phase"
 EVENTS_TOPIC = "/sim/events"
 ESTIMATE_TOPIC = "/sim/object_estimate"
 
+# q_rad, qd_rad_s, q_cmd_rad, qd_cmd_rad_s: the robot's nq joints each, [left, right] (artifacts.joints)
+_JOINT_FIELDS = ("q_rad", "qd_rad_s", "q_cmd_rad", "qd_cmd_rad_s")
 SimJoints = message_type("capture.SimJoints", [
     ("t_s", "double"), ("phase", "int64"), ("q_rad", "double[]"), ("qd_rad_s", "double[]"),
     ("q_cmd_rad", "double[]"), ("qd_cmd_rad_s", "double[]"),
@@ -117,10 +121,10 @@ class SimulationRecord:
 
     t_s: Array
     phase: Array  # (n,) int: index into PHASE_NAMES
-    q_rad: Array  # (n, 12) left then right
-    qd_rad_s: Array
-    q_cmd_rad: Array
-    qd_cmd_rad_s: Array
+    q_rad: Array  # (n, nq) left then right, each arm base to palm (the robot's q order)
+    qd_rad_s: Array  # (n, nq)
+    q_cmd_rad: Array  # (n, nq)
+    qd_cmd_rad_s: Array  # (n, nq)
     palm_position_m: dict[str, Array]  # (n, 3) by arm
     palm_quat_wxyz: dict[str, Array]  # (n, 4)
     box_position_m: Array
@@ -154,8 +158,10 @@ def _has_value(*columns: Array) -> Array:
 
 
 def write_simulation_channels(w: ArtifactWriter, r: SimulationRecord) -> None:
-    """Write a record's channels (and the 3D view) into an open simulation-log writer."""
+    """Write a record's channels (and the 3D view) into an open simulation-log writer. Raises ValueError
+    unless the joint arrays are (n, nq) of the scenario's robot."""
     t = r.t_s
+    check_joint_arrays(w.joint_layout(), **{name: getattr(r, name) for name in _JOINT_FIELDS})
     w.write_rows(JOINTS_TOPIC, SimJoints, t, phase=r.phase.astype(int), q_rad=r.q_rad, qd_rad_s=r.qd_rad_s,
                  q_cmd_rad=r.q_cmd_rad, qd_cmd_rad_s=r.qd_cmd_rad_s)
     w.write_rows(PALMS_TOPIC, PalmPoses, t, **{f"{a}_position_m": r.palm_position_m[a] for a in ARMS},
@@ -229,6 +235,7 @@ def read_simulation_log(path: str | Path, scenario: Scenario | None = None) -> t
     Raises BadInput."""
     a = open_artifact(path, kind=SIMULATION_LOG.name, scenario=scenario)
     j, p, wr = a.table(JOINTS_TOPIC), a.table(PALMS_TOPIC), a.table(WRENCHES_TOPIC)
+    check_joint_columns(a, JOINTS_TOPIC, j, _JOINT_FIELDS, artifact_layout(a, scenario))
     rf, er = _on_samples(a, RELATIVE_FORCE_TOPIC, j["t_s"]), _on_samples(a, ERRORS_TOPIC, j["t_s"])
     box_p, box_q, box_tw = _body(a.table(BOX_TOPIC))
     des_p, des_q, des_tw = _body(_on_samples(a, BOX_DESIRED_TOPIC, j["t_s"]))

@@ -29,6 +29,7 @@ from mcap_protobuf.schema import build_file_descriptor_set
 
 from capturecli import __version__
 from capturecli.artifacts.digest import DIGEST_VERSION, ContentDigest, text_sha256
+from capturecli.artifacts.joints import ROBOT_METADATA, JointLayout, robot_layout, robot_metadata
 from capturecli.artifacts.kinds import ArtifactKind
 from capturecli.fileio import atomic_file
 from capturecli.jsonio import to_json
@@ -81,6 +82,7 @@ class ArtifactWriter:
         self._file: Any = None
         self._mcap: McapWriter | None = None
         self._content: ContentDigest | None = None
+        self._joints: JointLayout | None = None
 
     # ------------------------------------------------------------------ lifecycle
     def __enter__(self) -> ArtifactWriter:
@@ -198,9 +200,23 @@ class ArtifactWriter:
             digest(topic, ns, data)
             add(channel_id, log_time=ns, data=data, publish_time=ns)
 
+    def joint_layout(self) -> JointLayout:
+        """The joints of this artifact's joint vectors: the scenario's robot's. The first call records them in an
+        artifact of a robot file (the `robot` metadata record, artifacts.joints; the dual UR5's record none)."""
+        if self._joints is None:
+            layout = robot_layout(self.scenario.robot)
+            record = robot_metadata(self.scenario.robot, layout)
+            if record is not None:
+                self._add_metadata(ROBOT_METADATA, record)
+            self._joints = layout
+        return self._joints
+
     def add_metadata(self, name: str, values: Mapping[str, Any]) -> None:
         """An extra metadata record; non-string values are stored as JSON."""
-        if name in (CAPTURE_METADATA, SUMMARY_METADATA, CONTENT_METADATA):
+        if name in (CAPTURE_METADATA, SUMMARY_METADATA, CONTENT_METADATA, ROBOT_METADATA):
             raise ValueError(f"metadata name {name!r} is reserved")
+        self._add_metadata(name, values)
+
+    def _add_metadata(self, name: str, values: Mapping[str, Any]) -> None:
         assert self._mcap is not None
         self._mcap.add_metadata(name, {k: v if isinstance(v, str) else to_json(v) for k, v in values.items()})

@@ -17,7 +17,7 @@ from capturecli.cli.common import (
     QuietOpt,
     ScenarioArg,
     console,
-        fmt_vec,
+    fmt_vec,
     key_value_table,
     report,
 )
@@ -39,15 +39,11 @@ def _motion_text(motion: Motion) -> str:
 
 
 def scenario_table(s: Scenario) -> Table:
-    """A one-screen summary of a scenario."""
+    """A one-screen summary of a scenario (loads its robot: BadInput if its robot file does not load)."""
     t = key_value_table(f"scenario {s.name!r}")
     if s.description:
         t.add_row("description", s.description.strip())
-    t.add_row("robot", f"{s.robot.model}, master arm: {s.robot.master}")
-    for arm in ("left", "right"):
-        a = s.robot.arm(arm)
-        t.add_row(f"  {arm} base", f"{fmt_vec(a.base.position_m)} m, rpy {fmt_vec(a.base.rpy_rad)} rad; "
-                  f"q0 {fmt_vec(a.q_init_rad)} rad")
+    _robot_rows(t, s)
     o = s.object
     t.add_row("object", f"box {fmt_vec(o.size_m)} m, {o.mass_kg:g} kg, inertia "
               f"{fmt_vec(o.inertia_diag_kg_m2, 4)} kg m^2{' (solid box)' if o.inertia_kg_m2 is None else ''}")
@@ -97,6 +93,27 @@ def scenario_table(s: Scenario) -> Table:
     return t
 
 
+def _robot_rows(t: Table, s: Scenario) -> None:
+    """The robot: its model (a robot file: its name and file), master arm, each arm's joints and start posture;
+    the dual UR5's arm bases (a robot file places its own arms: no base in the scenario)."""
+    from capturecli.robot.model import load_dual_arm
+
+    arms = load_dual_arm(s.robot)
+    model = s.robot.model if s.robot.is_dual_ur5 or arms.name == s.robot.model else \
+        f"{arms.name} (robot file {s.robot.model})"
+    counts = " + ".join(str(arms.n_joints(a)) for a in ("left", "right"))
+    t.add_row("robot", f"{model}, master arm: {s.robot.master}, {counts} joints")
+    for arm in ("left", "right"):
+        a = s.robot.arm(arm)
+        names = arms.joint_names[arm]
+        joints = f"{len(names)} joints {names[0]} .. {names[-1]}"
+        if a.base is not None:
+            t.add_row(f"  {arm} base", f"{fmt_vec(a.base.position_m)} m, rpy {fmt_vec(a.base.rpy_rad)} rad; "
+                      f"{joints}; q0 {fmt_vec(a.q_init_rad)} rad")
+        else:
+            t.add_row(f"  {arm} arm", f"{joints}; q0 {fmt_vec(a.q_init_rad)} rad")
+
+
 def _closed_loop_rows(t: Table, s: Scenario) -> None:
     """What differs in the simulated world, and what the robot senses (docs/closedloop.md)."""
     from capturecli.scenario.world import varied_names
@@ -115,9 +132,14 @@ def _closed_loop_rows(t: Table, s: Scenario) -> None:
 def _scenario_data(path: Path, s: Scenario) -> dict[str, Any]:
     """What `validate --json` prints for a scenario: the table's figures (the scenario in full, and the
     quantities the table derives from it)."""
+    from capturecli.robot.model import load_dual_arm
+
     x0, xd0 = object_state_at_contact_end(s)
+    arms = load_dual_arm(s.robot)
+    robot = {"model": s.robot.model, "name": arms.name, "nq": arms.nq,
+             "joints": {a: list(arms.joint_names[a]) for a in ("left", "right")}}
     return {"file": str(path), "kind": "scenario", "ok": True, "name": s.name, "hash": scenario_hash(s),
-            "object_inertia_diag_kg_m2": s.object.inertia_diag_kg_m2, "postcontact_start_state": x0,
+            "robot": robot, "object_inertia_diag_kg_m2": s.object.inertia_diag_kg_m2, "postcontact_start_state": x0,
             "postcontact_start_rate": xd0, "scenario": s.model_dump(mode="json")}
 
 

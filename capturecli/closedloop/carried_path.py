@@ -37,6 +37,7 @@ from capturecli.robot.grasp import palm_in_object
 from capturecli.robot.ik import STALL_ITERATIONS, solve_palm_ik
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import DualArm, palm_jacobian
+from capturecli.robot.redundancy import limit_avoiding_self_motion
 from capturecli.spatial import Array, rotation_from_rpy
 
 if TYPE_CHECKING:
@@ -83,12 +84,20 @@ def carried_box_path(s: Scenario, post: ObjectTrajectory, predict: ObjectPredict
 
 
 class PalmsOnBox(NamedTuple):
-    """Both palms moved onto the box: the posture q_rad (12,), or the arm whose IK did not converge ('' if none)
+    """Both palms moved onto the box: the posture q_rad (nq,), or the arm whose IK did not converge ('' if none)
     with its pose error (m and rad; q_rad then holds that arm's last iterate, within the joint limits)."""
 
     q_rad: Array
     arm: str
     error: float
+
+
+def joint_at(arm_model: DualArm, j: int) -> tuple[str, int]:
+    """The arm of q's joint j and the joint's index in that arm (base to palm)."""
+    for a, sl in arm_model.q_slice.items():
+        if sl.start <= j < sl.stop:
+            return a, j - sl.start
+    raise IndexError(f"joint {j} is not in the robot's q (nq = {arm_model.nq})")
 
 
 def contact_placements(s: Scenario, T_O_pre: dict[str, pin.SE3]) -> dict[str, pin.SE3]:
@@ -103,7 +112,7 @@ def palms_on_box(s: Scenario, arm_model: DualArm, q_rad: Array, T_W_O: pin.SE3, 
     time budget; None (the arm check before simulation) runs every solve out."""
     q = np.asarray(q_rad, dtype=float)
     for a in ARMS:
-        r = solve_palm_ik(arm_model, a, T_W_O * contact[a], q, s.robot.limits, tol=IK_TOLERANCE,
+        r = solve_palm_ik(arm_model, a, T_W_O * contact[a], q, arm_model.arm_limits(a), tol=IK_TOLERANCE,
                           max_step_rad=IK_STEP_RAD, max_iterations=400, stall_iterations=stall_iterations)
         if not r.converged:
             return PalmsOnBox(r.q_rad, a, r.error)
@@ -113,12 +122,12 @@ def palms_on_box(s: Scenario, arm_model: DualArm, q_rad: Array, T_W_O: pin.SE3, 
 
 def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[str, pin.SE3],
                   path: list[tuple[float, pin.SE3]], checker: SceneChecker | None = None) -> str:
-    """'' if both palms can follow the box along `path` from posture q_rad (12,) with the grasp T_O_pre (each
+    """'' if both palms can follow the box along `path` from posture q_rad (nq,) with the grasp T_O_pre (each
     palm's pre-contact placement in O), else where and why not. With a checker, the arms must also stay
     CARRY_CLEARANCE_M from everything but the object they hold at every sample (the platform, the obstacles and
     each other: a Fig 7 trial's upper arm hit the platform while riding)."""
     contact = contact_placements(s, T_O_pre)
-    v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2) * CARRY_SPEED_FRACTION
+    v_max = arm_model.limits.velocity_max_rad_s * CARRY_SPEED_FRACTION
     data, threshold = arm_model.new_data(), CARRY_MIN_SINGULAR_VALUE
     q = np.asarray(q_rad, dtype=float).copy()
     t_prev = None
@@ -130,6 +139,8 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
             return (f"the {step.arm} palm cannot follow the box it carries at t = {t:.2f} s within the joint "
                     f"limits (pose error {step.error:.2g} in m and rad)")
         q = step.q_rad
+        if t_prev is not None:  # a redundant arm's self-motion over the interval, as the controller's
+            q = palms_on_box(s, arm_model, limit_avoiding_self_motion(arm_model, q, t - t_prev), T_W_O, contact).q_rad
         if checker is not None and checker.closest_without_object_m(q, t) < CARRY_CLEARANCE_M:
             hits = [c for c in checker.contacts(q, t)
                     if "object" not in (c.geom_a, c.geom_b) and c.distance_m < CARRY_CLEARANCE_M]
@@ -145,7 +156,8 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
             need = np.abs(q - q_prev) / (t - t_prev) / v_max
             if need.max() > 1.0:
                 j = int(np.argmax(need))
-                return (f"carrying the box at t = {t:.2f} s, the {ARMS[j // 6]} arm's joint {j % 6} would have to "
+                arm, i = joint_at(arm_model, j)
+                return (f"carrying the box at t = {t:.2f} s, the {arm} arm's joint {i} would have to "
                         f"turn at {need[j] * CARRY_SPEED_FRACTION:.2f}x its speed limit (a singularity on the way)")
         t_prev = t
     return ""

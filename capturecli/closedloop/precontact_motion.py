@@ -32,7 +32,7 @@ FADE_ACCELERATION = _ONE_MINUS_CUBED * Polynomial([0.0, 0.0, 0.5])  # f2
 
 
 class Correction(NamedTuple):
-    """An offset of the joint angles (12,) rad blended in from t0_s to t1_s."""
+    """An offset of the joint angles (nq,) rad blended in from t0_s to t1_s."""
 
     t0_s: float
     t1_s: float
@@ -127,5 +127,5 @@ class PrecontactMotion:
 
     @property
     def final_posture_rad(self) -> Array:
-        """Where the motion ends (12,)."""
+        """Where the motion ends (nq,)."""
         return self.at(np.array([self.plan.t_s.size - 1])).q_rad[0]

@@ -118,9 +118,9 @@ class Retargeter:
         # A decision's new motion (bend or re-plan) takes over replan_lead_s after the estimate it acts on: the
         # time its computation may take on a real controller (the simulation computes it between two steps).
         self._lead_rows = int(np.ceil(self.cfg.replan_lead_s / self.period - 1e-9))
-        lim = s.robot.limits
-        self.q_lo, self.q_hi = np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2)
-        self.v_max, self.a_max = np.tile(lim.velocity_max_rad_s, 2), np.tile(lim.acceleration_max_rad_s2, 2)
+        lim = arm_model.limits
+        self.q_lo, self.q_hi = lim.position_min_rad, lim.position_max_rad
+        self.v_max, self.a_max = lim.velocity_max_rad_s, lim.acceleration_max_rad_s2
         self.data = arm_model.new_data()
         self.next_s = 0.0
         self.events: list[RetargetEvent] = []
@@ -224,7 +224,7 @@ class Retargeter:
         """The current posture moved onto the new targets by small IK steps (its IK branch), or None and why."""
         q_new = q_final.copy()
         for a in ARMS:
-            r = solve_palm_ik(self.arm_model, a, wanted[a], q_new, self.s.robot.limits, tol=IK_TOLERANCE,
+            r = solve_palm_ik(self.arm_model, a, wanted[a], q_new, self.arm_model.arm_limits(a), tol=IK_TOLERANCE,
                               max_step_rad=IK_STEP_RAD, max_iterations=IK_ITERATIONS,
                               stall_iterations=STALL_ITERATIONS)
             if not r.converged:

@@ -10,8 +10,9 @@ post-contact sample:
   twist and its rate carried to each palm through its Jacobian, tau = RNEA(q, qd, qdd) + J^T [f; m] with [f; m]
   the wrench the palm applies to the box (the artifact's wrench_{arm}_object, turned from O into world axes;
   the box pushes back with -[f; m]), the scenario's gravity (off for gravity-free cases) and the rotor armature;
-- speeds against velocity_max_rad_s, torques against effort_max_nm (robot.limits); positions: IK stays within
-  the limits, and a palm it cannot bring onto the box names the joint at its limit (else the arm's reach);
+- speeds against velocity_max_rad_s, torques against effort_max_nm (the robot's, DualArm.limits); positions: IK
+  stays within the limits, and a palm it cannot bring onto the box names the joint at its limit (else the arm's
+  reach);
 - clearances (precontact/collision.py, the box where it is carried): every checked pair not involving the box
   keeps CARRY_CLEARANCE_M (the other arm, the platform, the obstacles), and so does every robot part other
   than the two palm plates against the box they hold.
@@ -37,12 +38,14 @@ from capturecli.closedloop.carried_path import (
     IK_TOLERANCE,
     carried_box_path,
     contact_placements,
+    joint_at,
     palms_on_box,
     post_rows,
 )
 from capturecli.robot.holding import ArmDynamics, BoxMotion, box_motion
 from capturecli.robot.mjcf import ARMS
-from capturecli.robot.model import DualArm, arm_joint_names
+from capturecli.robot.model import DualArm
+from capturecli.robot.redundancy import limit_avoiding_self_motion
 from capturecli.scenario.env import object_pose_riding, platform_pose
 from capturecli.scenario.motion import Poses
 from capturecli.spatial import Array
@@ -99,11 +102,11 @@ class JointPeak(NamedTuple):
 
 @dataclass(frozen=True)
 class CarriedCheck:
-    """What the check found. Post-contact samples t_s (n,), s: q_rad, qd_rad_s, qdd_rad_s2, tau_nm (n, 12) (fewer
-    rows if a palm could not follow the box); their ratios to the limits speed_ratio, torque_ratio (n, 12); the
+    """What the check found. Post-contact samples t_s (n,), s: q_rad, qd_rad_s, qdd_rad_s2, tau_nm (n, nq) (fewer
+    rows if a palm could not follow the box); their ratios to the limits speed_ratio, torque_ratio (n, nq); the
     smallest distances of the checked pairs without the box and of the robot (less its palms) to the box over
     every sample, riding included (m, inf: none within the checker's margins); the violations (first first);
-    the check's wall time (s)."""
+    the check's wall time (s); where each arm's joints sit in q and their names (DualArm.q_slice, joint_names)."""
 
     t_s: Array
     q_rad: Array
@@ -116,6 +119,8 @@ class CarriedCheck:
     min_object_clearance_m: float
     violations: list[Violation] = field(default_factory=list)
     wall_s: float = 0.0
+    q_slice: dict[str, slice] = field(default_factory=dict)
+    joint_names: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     @property
     def feasible(self) -> bool:
@@ -123,12 +128,13 @@ class CarriedCheck:
 
     def peak(self, kind: Literal["speed", "torque"], arm: str) -> JointPeak | None:
         """The arm's joint closest to (or furthest beyond) its speed or effort limit."""
-        ratio = (self.speed_ratio if kind == "speed" else self.torque_ratio)[:, _arm_slice(arm)]
+        sl = self.q_slice[arm]
+        ratio = (self.speed_ratio if kind == "speed" else self.torque_ratio)[:, sl]
         if not ratio.size:
             return None
         k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
-        value = (self.qd_rad_s if kind == "speed" else self.tau_nm)[k, _arm_slice(arm)][j]
-        return JointPeak(arm_joint_names(arm)[j], float(ratio[k, j]), float(self.t_s[k]), float(value))
+        value = (self.qd_rad_s if kind == "speed" else self.tau_nm)[k, sl][j]
+        return JointPeak(self.joint_names[arm][j], float(ratio[k, j]), float(self.t_s[k]), float(value))
 
     def summary(self) -> dict[str, Any]:
         """The margins for the simulation log's summary (JSON: None for a distance beyond the checker's range)."""
@@ -144,30 +150,27 @@ class CarriedCheck:
                 "violations": [v.describe() for v in self.violations], "wall_s": self.wall_s}
 
 
-def _arm_slice(arm: str) -> slice:
-    return slice(0, 6) if arm == "left" else slice(6, 12)
-
-
-def _limit_violations(kind: Literal["speed", "torque"], ratio: Array, values: Array, limits: Array, t_s: Array
-                      ) -> list[Violation]:
+def _limit_violations(arm_model: DualArm, kind: Literal["speed", "torque"], ratio: Array, values: Array,
+                      limits: Array, t_s: Array) -> list[Violation]:
     """One Violation per joint whose ratio exceeds 1 at some sample."""
     out = []
     for j in np.flatnonzero((ratio > 1.0).any(axis=0)):
         first, worst = int(np.argmax(ratio[:, j] > 1.0)), int(np.argmax(ratio[:, j]))
-        arm = ARMS[j // 6]
-        out.append(Violation(kind, arm, arm_joint_names(arm)[j % 6], float(t_s[first]), float(t_s[worst]),
+        arm, i = joint_at(arm_model, int(j))
+        out.append(Violation(kind, arm, arm_model.joint_names[arm][i], float(t_s[first]), float(t_s[worst]),
                              float(abs(values[worst, j])), float(limits[j]), float(ratio[worst, j])))
     return out
 
 
-def _reach_violation(s: Scenario, arm: str, q_rad: Array, error: float, t_s: float) -> Violation:
+def _reach_violation(arm_model: DualArm, arm: str, q_rad: Array, error: float, t_s: float) -> Violation:
     """Why a palm cannot follow the box: a joint at its position limit (named), else out of reach."""
-    q = q_rad[_arm_slice(arm)]
-    lo, hi = np.asarray(s.robot.limits.position_min_rad), np.asarray(s.robot.limits.position_max_rad)
+    q = q_rad[arm_model.q_slice[arm]]
+    lim = arm_model.arm_limits(arm)
+    lo, hi = lim.position_min_rad, lim.position_max_rad
     at = np.flatnonzero((q <= lo + AT_LIMIT_RAD) | (q >= hi - AT_LIMIT_RAD))
     if at.size:
         j = int(at[0])
-        name = arm_joint_names(arm)[j]
+        name = arm_model.joint_names[arm][j]
         side = "lower" if q[j] <= lo[j] + AT_LIMIT_RAD else "upper"
         return Violation("position", arm, name, t_s, t_s, error, IK_TOLERANCE, error / IK_TOLERANCE,
                          f"the {arm} palm cannot follow the box: joint {name} stops at its {side} position limit "
@@ -179,7 +182,7 @@ def _reach_violation(s: Scenario, arm: str, q_rad: Array, error: float, t_s: flo
 
 def _clearance_violation(checker: SceneChecker, q: Array, t_s: Array, dist: Array, held: tuple[str, ...]
                          ) -> Violation | None:
-    """The first state of (q (n, 12), t_s (n,)) whose smallest distance dist (n,) m is under CARRY_CLEARANCE_M, and
+    """The first state of (q (n, nq), t_s (n,)) whose smallest distance dist (n,) m is under CARRY_CLEARANCE_M, and
     the pair at the closest one, named (None if no state is that close)."""
     close = np.flatnonzero(dist < CARRY_CLEARANCE_M)
     if not close.size:
@@ -208,7 +211,7 @@ def post_step_s(traj: ObjectTrajectory) -> float:
 
 def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: Array, T_O_pre: dict[str, pin.SE3],
                              traj: ObjectTrajectory, checker: SceneChecker | None = None) -> CarriedCheck:
-    """Follow the nominal carried box from the pre-contact posture q_precontact_rad (12,) with the grasp T_O_pre
+    """Follow the nominal carried box from the pre-contact posture q_precontact_rad (nq,) with the grasp T_O_pre
     (each palm's pre-contact placement in O) and judge the arms' limits along it (module docstring). Without a
     checker, one is built for the scenario (about 40 ms)."""
     from capturecli.precontact.collision import SceneChecker
@@ -235,21 +238,23 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
     g = np.array([0.0, 0.0, -s.postcontact.gravity_m_s2]) if s.postcontact.gravity else np.zeros(3)
     dyn = ArmDynamics(arm_model, g)
     box = box_motion(traj, rows)
-    n = rows.size
-    out = {k: np.full((n, 12), np.nan) for k in ("q", "qd", "qdd", "tau")}
+    n, nq = rows.size, arm_model.nq
+    out = {k: np.full((n, nq), np.nan) for k in ("q", "qd", "qdd", "tau")}
     violations: list[Violation] = []
     q = np.asarray(q_precontact_rad, dtype=float).copy()
-    q_path = np.full((len(path), 12), np.nan)
+    q_path = np.full((len(path), nq), np.nan)
     done = 0
-    ahead = np.zeros(12)  # where the last sample's joint motion leads by this one (a closer IK seed)
+    ahead = np.zeros(nq)  # where the last sample's joint motion leads by this one (a closer IK seed)
     for i, (t, T_W_O) in enumerate(path):
         step = palms_on_box(s, arm_model, q + ahead, T_W_O, contact, stall_iterations=None)
         if step.arm:
-            violations.append(_reach_violation(s, step.arm, step.q_rad, step.error, t))
+            violations.append(_reach_violation(arm_model, step.arm, step.q_rad, step.error, t))
             break
         q = q_path[i] = step.q_rad
         k = i - (n_ride - 1)
         if k < 0:
+            if i + 1 < len(path):  # a redundant arm's self-motion, as the controller's (robot/redundancy.py)
+                q = limit_avoiding_self_motion(arm_model, q, path[i + 1][0] - t)
             continue
         r = int(rows[k])
         wrench = {a: getattr(traj, f"wrench_{a}_object")[r] for a in ARMS}
@@ -260,7 +265,8 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
             dt = path[i + 1][0] - t
             ahead = jm.qd * dt + 0.5 * jm.qdd * dt * dt
             if np.abs(ahead).max() > IK_STEP_RAD:  # near a singularity: small steps from here (the branch)
-                ahead = np.zeros(12)
+                ahead = np.zeros(nq)
+            q = limit_avoiding_self_motion(arm_model, q, dt)
     followed = int(np.isfinite(q_path[:, 0]).sum())
     dist = checker.closest_holding_m(q_path[:followed], times[:followed], held) if followed else np.full((1, 2), np.inf)
     hit = _clearance_violation(checker, q_path[:followed], times[:followed], dist.min(axis=1), held) \
@@ -270,20 +276,21 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
     d_free_min, d_object_min = (float(x) for x in dist.min(axis=0))
     t_s = traj.t_s[rows[:done]]
     qd_all, tau_all = out["qd"][:done], out["tau"][:done]
-    v_max = np.tile(s.robot.limits.velocity_max_rad_s, 2)
-    tau_max = np.tile(s.robot.limits.effort_max_nm, 2)
+    v_max = arm_model.limits.velocity_max_rad_s
+    tau_max = arm_model.limits.effort_max_nm
     speed_ratio, torque_ratio = np.abs(qd_all) / v_max, np.abs(tau_all) / tau_max
-    violations += _limit_violations("speed", speed_ratio, qd_all, v_max, t_s)
-    violations += _limit_violations("torque", torque_ratio, tau_all, tau_max, t_s)
+    violations += _limit_violations(arm_model, "speed", speed_ratio, qd_all, v_max, t_s)
+    violations += _limit_violations(arm_model, "torque", torque_ratio, tau_all, tau_max, t_s)
     violations.sort(key=lambda v: (v.t_first_s, -np.nan_to_num(v.ratio)))
     return CarriedCheck(t_s, out["q"][:done], qd_all, out["qdd"][:done], tau_all, speed_ratio, torque_ratio,
-                        d_free_min, d_object_min, violations, time.perf_counter() - wall0)
+                        d_free_min, d_object_min, violations, time.perf_counter() - wall0, dict(arm_model.q_slice),
+                        dict(arm_model.joint_names))
 
 
 _ADVICE = {
     "torque": "lighten the load or slow the post-contact motion (a longer phase or a nearer goal)",
     "speed": "slow the post-contact motion (a later phases.postcontact_end_s or a nearer goal)",
-    "position": "move the goal or the capture within the joints' ranges (robot.limits, postcontact.goal)",
+    "position": "move the goal or the capture within the joints' ranges (the robot's limits, postcontact.goal)",
     "reach": "move the goal or the capture within the arms' reach",
     "clearance": "move the goal, the capture or the obstacles",
 }

@@ -9,7 +9,10 @@ planned loads is removed by feeding the desired palm wrenches forward as joint t
 docs/contact.md compares this with a master loop on the measured angles and without the feedforward.
 While the load transfers, the master reference rises until the palms' measured net vertical force is the
 desired one (load_transfer.py), so the platform lets go of the box before post-contact starts.
-Joint vectors outside this module are [left (6), right (6)]; inside, [master (6), slave (6)].
+Arms with more joints than the two 6-D tasks need (Valkyrie: 7 + 7) spend the joint motion both tasks leave
+free on joint-limit avoidance (nullspace.py: joint_limit_velocity, JOINT_LIMIT_GAIN_RAD2_S); two 6-joint arms
+have none left, and their commands are those of the two tasks alone.
+Joint vectors outside this module are [left (n_left), right (n_right)] (nq,); inside, [master (n_a), slave (n_b)].
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ from capturecli.contact.impedance import (
     relative_pose_error,
 )
 from capturecli.contact.load_transfer import E_UP_WORLD, LiftOffset, LoadTransferAdmittance, net_palm_force_world
-from capturecli.contact.nullspace import coordinated_joint_velocities
+from capturecli.contact.nullspace import coordinated_joint_velocities, joint_limit_velocity
 from capturecli.contact.references import ReferenceTrack
 from capturecli.contact.relative import relative_jacobian, relative_operational_force
 from capturecli.robot.model import DualArm
@@ -37,19 +40,20 @@ from capturecli.scenario import Scenario
 from capturecli.spatial import Array
 
 _LOCAL = pin.ReferenceFrame.LOCAL
+TASK_DIMENSIONS = 6 + 6  # the master palm's twist (eq 3) and the relative twist (eq 6)
 
 
 class ControlOutput(NamedTuple):
     """What one step commands and what it saw (frames: a = master palm)."""
 
-    q_cmd_rad: Array  # (12,) commanded angles at the START of the period (left, right)
-    qd_cmd_rad_s: Array  # (12,) commanded joint velocity over the period
+    q_cmd_rad: Array  # (nq,) commanded angles at the START of the period (left, right)
+    qd_cmd_rad_s: Array  # (nq,) commanded joint velocity over the period
     F_r: Array  # (6,) measured relative force, frame a
     F_rd: Array  # (6,) desired relative force, frame a
     dx_r: Array  # (6,) impedance offset of the relative pose, frame a
     master_error: Array  # (6,) master palm pose error [m; rad], commanded angles, in the palm frame
     relative_error: Array  # (6,) relative pose error vs x_rd + dx_r, commanded angles, frame a
-    tau_ff_nm: Array  # (12,) joint torques of the desired palm wrenches (eq 12-13), left, right
+    tau_ff_nm: Array  # (nq,) joint torques of the desired palm wrenches (eq 12-13), left, right
     lift_offset_m: float  # the load-transfer offset of the master reference along world z (load_transfer.py)
 
 
@@ -65,16 +69,20 @@ def master_pose_error(R_W_a: Array, p_W_a: Array, R_W_d: Array, p_W_d: Array) ->
 
 
 class CoordinatedController:
-    """The contact- and post-contact-phase controller; holds the commanded angles and the impedance state."""
+    """The contact- and post-contact-phase controller; holds the commanded angles and the impedance state.
+    joint_limit_avoidance: the secondary task of redundant arms (module docstring); no effect on 6 + 6 joints."""
 
-    def __init__(self, s: Scenario, arm_model: DualArm, refs: ReferenceTrack, q_cmd0_rad: Array) -> None:
+    def __init__(self, s: Scenario, arm_model: DualArm, refs: ReferenceTrack, q_cmd0_rad: Array, *,
+                 joint_limit_avoidance: bool = True) -> None:
         c = s.controller
         self.arm_model = arm_model
         self.refs = refs
         self.dt = c.period_s
         self.master, self.slave = s.robot.master, s.robot.slave
         sl_a, sl_b = arm_model.q_slice[self.master], arm_model.q_slice[self.slave]
-        self.order = np.r_[np.arange(12)[sl_a], np.arange(12)[sl_b]]  # master-slave index -> left-right index
+        nq = arm_model.nq
+        self.order = np.r_[np.arange(nq)[sl_a], np.arange(nq)[sl_b]]  # master-slave index -> left-right index
+        self.n_a = sl_a.stop - sl_a.start  # the master's joints (the first n_a of the master-slave order)
         self.frame_a, self.frame_b = arm_model.palm_frame[self.master], arm_model.palm_frame[self.slave]
         self.sl_a, self.sl_b = sl_a, sl_b
         self.k_master = np.asarray(c.tracking_gain_1_s)
@@ -84,16 +92,19 @@ class CoordinatedController:
         self.impedance = DiscreteImpedance(impedance_gains(s), self.dt)
         self.lift = (LoadTransferAdmittance(c.load_transfer_mass_kg, c.load_transfer_damping_n_s_m, self.dt,
                                             refs.load_transfer) if c.load_transfer_force_feedback else None)
-        lim = s.robot.limits
-        self.q_min = np.tile(lim.position_min_rad, 2)
-        self.q_max = np.tile(lim.position_max_rad, 2)
-        self.qd_max = np.tile(lim.velocity_max_rad_s, 2)
+        lim = arm_model.limits
+        self.q_min = lim.position_min_rad
+        self.q_max = lim.position_max_rad
+        self.qd_max = lim.velocity_max_rad_s
+        # the secondary task, where the two tasks leave joint motion free (the dual UR5's 6 + 6 joints: none)
+        self.avoid_limits = joint_limit_avoidance and nq > TASK_DIMENSIONS
+        self._q_min_ms, self._q_max_ms = self.q_min[self.order], self.q_max[self.order]
         self.q_cmd = np.array(q_cmd0_rad, dtype=float)
         self._data_cmd = arm_model.new_data()
         self._data_meas = arm_model.new_data()
 
     def step(self, k: int, q_measured_rad: Array, W_master: Array, W_slave: Array, box: BoxState) -> ControlOutput:
-        """Control step at reference instant k: measured joint angles (12,), each palm's measured wrench on
+        """Control step at reference instant k: measured joint angles (nq,), each palm's measured wrench on
         the box (6,: about its palm origin, in its palm frame) and the box motion the master rides on (the
         prediction or estimate during contact, the desired trajectory after) in; the commanded motion over the
         period out."""
@@ -139,19 +150,21 @@ class CoordinatedController:
         xdot_rc = commanded_relative_velocity(r.xdot_rd[k], (dx_next - dx_now) / self.dt, self.k_relative, e_r)
         # Eq 3-6 with the compensation term.
         J_r = relative_jacobian(J_a, J_b, R_ab_c, p_ab_c)
-        Jbar_a = np.zeros((6, 12))
-        Jbar_a[:, :6] = J_a
+        Jbar_a = np.zeros((6, self.order.size))
+        Jbar_a[:, :self.n_a] = J_a
+        wish = joint_limit_velocity(self.q_cmd[self.order], self._q_min_ms, self._q_max_ms) \
+            if self.avoid_limits else None
         qd_ms = coordinated_joint_velocities(Jbar_a, J_r, xdot_ad, xdot_rc, eps=self.eps,
                                              lambda_max=self.lambda_max, threshold=self.threshold,
-                                             compensate=self.compensate).qdot
-        qd = np.empty(12)
+                                             compensate=self.compensate, qdot_wish=wish).qdot
+        qd = np.empty(self.order.size)
         qd[self.order] = qd_ms
         over = float((np.abs(qd) / self.qd_max).max())
         if over > 1.0:  # keep the direction, respect the joint speed limits
             qd /= over
-        tau_ff = np.empty(12)
-        tau_ff[self.order[:6]] = J_a.T @ r.W_master_d[k]  # eq 12 (the contact phase: J_r^T F_rd)
-        tau_ff[self.order[6:]] = J_b.T @ r.W_slave_d[k]
+        tau_ff = np.empty(self.order.size)
+        tau_ff[self.order[:self.n_a]] = J_a.T @ r.W_master_d[k]  # eq 12 (the contact phase: J_r^T F_rd)
+        tau_ff[self.order[self.n_a:]] = J_b.T @ r.W_slave_d[k]
         q_start = self.q_cmd.copy()
         self.q_cmd = np.clip(q_start + self.dt * qd, self.q_min, self.q_max)
         return ControlOutput(q_start, (self.q_cmd - q_start) / self.dt, F_r, F_rd, dx_now, e_a, e_r, tau_ff,

@@ -6,7 +6,7 @@
   scale 1 the arms holding the box have a 9 Hz first mode along the squeeze axis (docs/contact.md); the
   co-simulation scenario (scenarios/paper_va_5kg_cosim.yaml) runs them ten times as stiff.
 - `imposed`: the joints' motion is imposed, as a MATLAB + ADAMS co-simulation does when ADAMS moves the joints
-  by the motions MATLAB computes. Before every physics step the 12 joints are placed on the commanded motion,
+  by the motions MATLAB computes. Before every physics step the robot's joints are placed on the commanded motion,
   the way the platform is placed on env(t) (robot/scene.py, KinematicPlatform): at s seconds into a period
 
       q(t_k + s) = q_c,k + s qdot_c,k,        qdot(t_k + s) = qdot_c,k,
@@ -24,12 +24,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from typing import TYPE_CHECKING, NamedTuple
 
 import mujoco
 import numpy as np
 
+from capturecli.robot.model import load_dual_arm
 from capturecli.robot.scene import MjScene
 from capturecli.spatial import Array
 
@@ -46,13 +47,28 @@ EditSpec = Callable[[mujoco.MjSpec], None]
 
 
 class PeriodInputs(NamedTuple):
-    """A control period's drive inputs, as logged (replay_physics applies them again), each (12,), left
+    """A control period's drive inputs, as logged (replay_physics applies them again), each (nq,), left
     then right. Servos: the activation at the period's start, ctrl at its first physics step and the
     increment per step. Imposed motion: the commanded angles at the start, the commanded velocity, zeros."""
 
     act0: Array
     ctrl0: Array
     dctrl: Array
+
+
+def consecutive(index: Array) -> bool:
+    """Whether the addresses `index` (int) follow each other: index[0], index[0] + 1, ..."""
+    return bool(np.array_equal(index, index[0] + np.arange(index.size)))
+
+
+def servo_views(scene: MjScene, data: mujoco.MjData) -> tuple[Array, Array]:
+    """Views (act, ctrl) of `data` on the robot's nq joint servos, left then right (they must be consecutive
+    actuators with consecutive activations)."""
+    act, act_adr = scene.robot_actuators, scene.model.actuator_actadr[scene.robot_actuators]
+    n = act.size
+    if not (consecutive(act) and consecutive(act_adr)):
+        raise RuntimeError(f"the robot's {n} servos must be consecutive actuators")  # pragma: no cover
+    return data.act[act_adr[0]:act_adr[0] + n], data.ctrl[act[0]:act[0] + n]
 
 
 def stiffer_servos(spec: mujoco.MjSpec, scale: float) -> None:
@@ -63,11 +79,15 @@ def stiffer_servos(spec: mujoco.MjSpec, scale: float) -> None:
             a.biasprm[1] *= scale
 
 
-def heavy_joints(spec: mujoco.MjSpec) -> None:
+def heavy_joints(spec: mujoco.MjSpec, joint_names: Collection[str] | None = None) -> None:
     """Give every arm joint IMPOSED_ARMATURE_KG_M2 of armature (an MjSpec edit, before compiling: the contact
-    softness MuJoCo derives at compile time then sees immovable palms)."""
+    softness MuJoCo derives at compile time then sees immovable palms). joint_names: the arms' joints
+    (DualArm.joint_names; default: the dual UR5's, every hinge named `left_*` or `right_*`)."""
+    names = None if joint_names is None else frozenset(joint_names)
     for j in spec.joints:
-        if j.name.startswith(("left_", "right_")) and j.type == mujoco.mjtJoint.mjJNT_HINGE:
+        if j.type != mujoco.mjtJoint.mjJNT_HINGE:
+            continue
+        if (j.name in names) if names is not None else j.name.startswith(("left_", "right_")):
             j.armature = IMPOSED_ARMATURE_KG_M2
 
 
@@ -78,10 +98,12 @@ def drive_spec_edit(s: Scenario, edit_spec: EditSpec | None) -> EditSpec | None:
     imposed, scale = sim.joint_drive == "imposed", sim.servo_stiffness_scale
     if not imposed and scale == 1.0:
         return edit_spec
+    arms = load_dual_arm(s.robot)
+    joints = [n for names in arms.joint_names.values() for n in names]
 
     def edit(spec: mujoco.MjSpec) -> None:
         if imposed:
-            heavy_joints(spec)
+            heavy_joints(spec, joints)
         elif scale != 1.0:
             stiffer_servos(spec, scale)
         if edit_spec is not None:
@@ -90,21 +112,19 @@ def drive_spec_edit(s: Scenario, edit_spec: EditSpec | None) -> EditSpec | None:
 
 
 class ImposedJointMotion:
-    """The co-simulation's drive (module docstring): places the 12 joints on the commanded motion before
-    every physics step of the period started last."""
+    """The co-simulation's drive (module docstring): places the robot's nq joints on the commanded motion
+    before every physics step of the period started last."""
 
     def __init__(self, scene: MjScene, data: mujoco.MjData, timestep_s: float, n_sub: int) -> None:
         qa, va = scene.robot_qpos, scene.robot_dof
-        if not (np.array_equal(qa, qa[0] + np.arange(12)) and np.array_equal(va, va[0] + np.arange(12))):
-            raise RuntimeError("the robot's 12 joints must be consecutive in qpos and qvel")  # pragma: no cover
-        self._q, self._v = data.qpos[qa[0]:qa[0] + 12], data.qvel[va[0]:va[0] + 12]
-        act, act_adr = scene.robot_actuators, scene.model.actuator_actadr[scene.robot_actuators]
-        if not (np.array_equal(act, act[0] + np.arange(12)) and np.array_equal(act_adr, act_adr[0] + np.arange(12))):
-            raise RuntimeError("the robot's 12 servos must be consecutive actuators")  # pragma: no cover
-        self._act, self._ctrl = data.act[act_adr[0]:act_adr[0] + 12], data.ctrl[act[0]:act[0] + 12]
+        nq = qa.size
+        if not (consecutive(qa) and consecutive(va)):
+            raise RuntimeError(f"the robot's {nq} joints must be consecutive in qpos and qvel")  # pragma: no cover
+        self._q, self._v = data.qpos[qa[0]:qa[0] + nq], data.qvel[va[0]:va[0] + nq]
+        self._act, self._ctrl = servo_views(scene, data)
         self._s = np.arange(n_sub)[:, None] * timestep_s  # time into the period of each physics step
-        self._rows = np.zeros((n_sub, 12))
-        self._vel = np.zeros(12)
+        self._rows = np.zeros((n_sub, nq))
+        self._vel = np.zeros(nq)
         self._j = 0
 
     def reset(self, q_rad: Array, qd_rad_s: Array) -> None:
@@ -113,7 +133,7 @@ class ImposedJointMotion:
 
     def command(self, q_c: Array, qd_c: Array, tau_ff: Array, held: bool) -> PeriodInputs:
         """Start a period imposing q_c + s qd_c (tau_ff and held do not apply: the motion is imposed)."""
-        inputs = PeriodInputs(np.array(q_c, dtype=float), np.array(qd_c, dtype=float), np.zeros(12))
+        inputs = PeriodInputs(np.array(q_c, dtype=float), np.array(qd_c, dtype=float), np.zeros(len(q_c)))
         self.start(inputs)
         return inputs
 

@@ -9,6 +9,7 @@ from typing import NamedTuple
 import numpy as np
 
 from capturecli.contact.references import Phase
+from capturecli.robot.model import DualArm, load_dual_arm
 from capturecli.scenario import Scenario
 from capturecli.spatial import Array
 
@@ -32,7 +33,7 @@ class Event(NamedTuple):
 
 
 class MonitorInput(NamedTuple):
-    """What the detection reads, at the n control instants: times, phases, joint angles (n, 12), each palm's
+    """What the detection reads, at the n control instants: times, phases, joint angles (n, nq), each palm's
     normal force on the box (N), the box centroid in the master palm frame (n, 3), how far the box is below
     its desired height (n,; m, post-contact rows only), and the robot's unwanted contacts (t, "geom / geom")."""
 
@@ -67,10 +68,12 @@ def contact_intervals(t_s: Array, force_n: Array, on_n: float, off_n: float, los
     return out
 
 
-def detect_events(s: Scenario, x: MonitorInput, held_from_s: float) -> list[Event]:
+def detect_events(s: Scenario, x: MonitorInput, held_from_s: float, *, arm_model: DualArm | None = None
+                  ) -> list[Event]:
     """Every event of a capture in time order. From held_from_s (the end of the force ramp) the box must stay
     held: both palms touching, no slip beyond simulation.slip_limit_m (box in the master palm frame, from
-    its place at held_from_s), no drop beyond drop_limit_m below its desired height."""
+    its place at held_from_s), no drop beyond drop_limit_m below its desired height. arm_model: the robot
+    whose joint limits apply (default: the scenario's, load_dual_arm)."""
     sim = s.simulation
     ev: list[Event] = []
     t = x.t_s
@@ -101,12 +104,14 @@ def detect_events(s: Scenario, x: MonitorInput, held_from_s: float) -> list[Even
         k = int(np.flatnonzero(post)[0])
         ev.append(Event(float(t[k]), "dropped", "", f"the box is {x.box_height_error_m[k] * 1e3:.0f} mm below "
                         "its trajectory"))
-    lo, hi = np.tile(s.robot.limits.position_min_rad, 2), np.tile(s.robot.limits.position_max_rad, 2)
+    arms = load_dual_arm(s.robot) if arm_model is None else arm_model
+    lo, hi = arms.limits.position_min_rad, arms.limits.position_max_rad
     at_limit = (x.q_rad <= lo + JOINT_LIMIT_MARGIN_RAD) | (x.q_rad >= hi - JOINT_LIMIT_MARGIN_RAD)
     if at_limit.any():
         k, j = (int(v[0]) for v in np.nonzero(at_limit))
-        arm = "left" if j < 6 else "right"
-        ev.append(Event(float(t[k]), "joint_limit", arm, f"{arm} joint {j % 6} reached its limit "
+        arm = next(a for a, sl in arms.q_slice.items() if sl.start <= j < sl.stop)
+        i = j - arms.q_slice[arm].start  # the joint's index in its arm, base to palm
+        ev.append(Event(float(t[k]), "joint_limit", arm, f"{arm} joint {i} reached its limit "
                         f"({x.q_rad[k, j]:.3f} rad)"))
     seen: set[str] = set()
     for tc, pair in x.collisions:

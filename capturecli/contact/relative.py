@@ -37,7 +37,8 @@ def blk(R: Array) -> Array:
 
 
 def relative_jacobian(J_a_local: Array, J_b_local: Array, R_ab: Array, p_ab_m: Array) -> Array:
-    """Eq 2: J_r = [-psi(p_ab) J_a, blk(R_ab) J_b] (6x12), with J_a, J_b the palms' LOCAL-frame Jacobians.
+    """Eq 2: J_r = [-psi(p_ab) J_a, blk(R_ab) J_b] (6 x (n_a + n_b)), with J_a (6 x n_a), J_b (6 x n_b) the
+    palms' LOCAL-frame Jacobians over their arms' joints.
 
     J_r qdot = [d/dt p_ab ; omega_b - omega_a], everything expressed in the master palm frame a: the
     linear part is the time derivative of b's position as seen from a (not a body twist). The paper's
@@ -94,8 +95,8 @@ def internal_wrench_pair(F_r: Array, R_ab: Array, p_ab_m: Array) -> tuple[Array,
 
 
 def joint_torques(J_r: Array, F_r: Array) -> Array:
-    """Eq 12: tau = J_r^T F_r (12,), the joint torques that make the palms apply the internal pair of F_r.
+    """Eq 12: tau = J_r^T F_r (n_a + n_b,), the joint torques that make the palms apply the internal pair of F_r.
 
     Eq 13 (J_r^T F_r = [J_a^T F_ea; J_b^T F_eb]) holds for that internal pair only, not for any pair:
-    J_r^T [-psi^-T, blk(R_ab)] has rank 6 while the right-hand side spans 12 dimensions."""
+    J_r^T [-psi^-T, blk(R_ab)] has rank 6 while the right-hand side spans the 12 dimensions of two wrenches."""
     return J_r.T @ F_r

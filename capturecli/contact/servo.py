@@ -1,4 +1,4 @@
-"""The joint servos' inputs over one control period (how a UR5 is driven, robot/mjcf.py).
+"""The joint servos' inputs over one control period (how a UR5 is driven, robot/mjcf.py; a robot file's servos alike).
 
 Each joint servo tracks a position set-point that moves at the commanded joint velocity over the control
 period (the servo's activation, integrated by MuJoCo), torque-limited. The set-point leads the commanded
@@ -11,13 +11,13 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from capturecli.contact.joint_drive import PeriodInputs
+from capturecli.contact.joint_drive import PeriodInputs, servo_views
 from capturecli.robot.scene import MjScene
 from capturecli.spatial import Array
 
 
 def servo_gains(scene: MjScene) -> tuple[Array, Array]:
-    """(kp (N m/rad), kv (N m s/rad)) of the 12 joint servos, left then right."""
+    """(kp (N m/rad), kv (N m s/rad)) of the robot's nq joint servos, left then right."""
     m, act = scene.model, scene.robot_actuators
     return m.actuator_gainprm[act, 0].copy(), -m.actuator_biasprm[act, 2]
 
@@ -51,19 +51,17 @@ class ServoDrive:
     ramped (servo_commands) or held (servo_commands_held); ctrl moves by its increment at every physics step."""
 
     def __init__(self, scene: MjScene, data: mujoco.MjData, period_s: float, n_sub: int) -> None:
-        act, act_adr = scene.robot_actuators, scene.model.actuator_actadr[scene.robot_actuators]
-        if not (np.array_equal(act, act[0] + np.arange(12)) and np.array_equal(act_adr, act_adr[0] + np.arange(12))):
-            raise RuntimeError("the robot's 12 servos must be consecutive actuators")  # pragma: no cover
-        self._act, self._ctrl = data.act[act_adr[0]:act_adr[0] + 12], data.ctrl[act[0]:act[0] + 12]
+        self._act, self._ctrl = servo_views(scene, data)
+        nq = self._act.size
         self.kp, self.kv = servo_gains(scene)
         self.period_s, self.n_sub = period_s, n_sub
-        self._v_prev, self._tau_prev = np.zeros(12), np.zeros(12)
-        self._c, self._dc = np.zeros(12), np.zeros(12)
+        self._v_prev, self._tau_prev = np.zeros(nq), np.zeros(nq)
+        self._c, self._dc = np.zeros(nq), np.zeros(nq)
 
     def reset(self, q_rad: Array, qd_rad_s: Array) -> None:
         """The drive at the run's start: set-points on q, the previous command qd without torque."""
         self._act[:] = q_rad
-        self._v_prev, self._tau_prev = np.array(qd_rad_s, dtype=float), np.zeros(12)
+        self._v_prev, self._tau_prev = np.array(qd_rad_s, dtype=float), np.zeros(len(qd_rad_s))
 
     def command(self, q_c: Array, qd_c: Array, tau_ff: Array, held: bool) -> PeriodInputs:
         """Start a period commanding q_c, qd_c and the torque feedforward tau_ff (held or ramped)."""

@@ -61,10 +61,10 @@ class SimulationLog(SimulationRecord):
     p_master_box_m: Array = field(default_factory=lambda: np.zeros((0, 3)))  # box centroid, master palm frame
     # the joint drive's inputs of each period (joint_drive.PeriodInputs, for replay_physics): the servos'
     # activation at its start, ctrl at its first physics step and the increment per step (imposed motion: the
-    # commanded angles, the commanded velocity, zeros)
-    servo_setpoint_rad: Array = field(default_factory=lambda: np.zeros((0, 12)))
-    servo_ctrl0: Array = field(default_factory=lambda: np.zeros((0, 12)))
-    servo_dctrl: Array = field(default_factory=lambda: np.zeros((0, 12)))
+    # commanded angles, the commanded velocity, zeros), (n, nq) each
+    servo_setpoint_rad: Array = field(default_factory=lambda: np.zeros((0, 0)))
+    servo_ctrl0: Array = field(default_factory=lambda: np.zeros((0, 0)))
+    servo_dctrl: Array = field(default_factory=lambda: np.zeros((0, 0)))
     peak_normal_force_n: dict[str, Array] = field(default_factory=dict)
     # each palm's normal contact impulse over each control period (N s: its touch sensor summed over the
     # physics steps, times the step)
@@ -78,7 +78,7 @@ class SimulationLog(SimulationRecord):
 
 
 def plan_palm_twist(arm_model: DualArm, q_rad: Array, qd_rad_s: Array, arm: str) -> Array:
-    """A palm's twist [v; omega] (world axes, at the palm origin) at joint angles q and speeds qd (12,)."""
+    """A palm's twist [v; omega] (world axes, at the palm origin) at joint angles q and speeds qd (nq,)."""
     data = arm_model.new_data()
     J = palm_jacobian(arm_model, data, q_rad, arm, "local_world_aligned")
     return J @ qd_rad_s[arm_model.q_slice[arm]]
@@ -90,7 +90,10 @@ def check_plan_fits(s: Scenario, plan: PrecontactPlan) -> None:
     if abs(plan.t_s[0]) > 1e-6 or abs(plan.t_s[-1] - T) > 1e-6:
         raise BadInput(f"the pre-contact plan covers t = {plan.t_s[0]:g} .. {plan.t_s[-1]:g} s, but this scenario's "
                        f"pre-contact phase is 0 .. {T:g} s; re-run `capture plan-precontact` for it.")
-    q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
+    q0 = s.robot.q_init_rad
+    if plan.q_rad.shape[1] != q0.size:
+        raise BadInput(f"the pre-contact plan has {plan.q_rad.shape[1]} joint angles per sample, but this scenario's "
+                       f"robot ({s.robot.model}) has {q0.size}; re-run `capture plan-precontact` for this scenario.")
     if np.abs(plan.q_rad[0] - q0).max() > 1e-6:
         raise BadInput("the pre-contact plan does not start at the scenario's initial joint angles "
                        "(robot.left/right.q_init_rad); re-run `capture plan-precontact` for this scenario.")
@@ -233,8 +236,9 @@ def simulate_capture(
 
     # Per-instant records (the rest of the log is derived after the loop, vectorised).
     qpos, qvel = np.full((n, m.nq), np.nan), np.full((n, m.nv), np.nan)
-    q_cmd, qd_cmd, setpoint = np.full((n, 12), np.nan), np.full((n, 12), np.nan), np.full((n, 12), np.nan)
-    ctrl0, dctrl = np.full((n, 12), np.nan), np.full((n, 12), np.nan)
+    nq = arm_model.nq
+    q_cmd, qd_cmd, setpoint = np.full((n, nq), np.nan), np.full((n, nq), np.nan), np.full((n, nq), np.nan)
+    ctrl0, dctrl = np.full((n, nq), np.nan), np.full((n, nq), np.nan)
     W_meas = {a: np.full((n, 6), np.nan) for a in ARMS}
     W_true = {a: np.full((n, 6), np.nan) for a in ARMS}
     ctrl_rows = {name: np.full((n, 6), np.nan) for name in ("F_r", "F_rd", "dx_r", "master_error", "relative_error")}
@@ -280,8 +284,8 @@ def simulate_capture(
                     closed_loop_events.append(Event(t, "retarget", "", _retarget_detail(e)))
             now = motion.at(rows[k:k + 2])
             q_c = now.q_rad[0]
-            qd_c = (now.q_rad[1] - q_c) / period if now.q_rad.shape[0] > 1 else np.zeros(12)
-            tau_ff = np.zeros(12)
+            qd_c = (now.q_rad[1] - q_c) / period if now.q_rad.shape[0] > 1 else np.zeros(nq)
+            tau_ff = np.zeros(nq)
         else:
             c0 = time.perf_counter()
             if controller is None:  # the end of pre-contact: the grasp from where the palms and the box are
@@ -361,7 +365,7 @@ def simulate_capture(
     log.events = detect_events(s, MonitorInput(
         log.t_s, log.phase, log.q_rad, {a: W[:, 2] for a, W in log.wrench_contact.items()}, log.p_master_box_m,
         np.where(log.phase == Phase.POSTCONTACT, log.box_position_desired_m[:, 2] - log.box_position_m[:, 2], 0.0),
-        collisions), refs.t_ramp_s[1])
+        collisions), refs.t_ramp_s[1], arm_model=arm_model)
     log.events = sorted(log.events + closed_loop_events, key=lambda e: e.t_s)
     if unstable is not None:
         log.events.append(unstable)

@@ -32,7 +32,7 @@ MAX_ATTEMPTS = 8  # blocked instants tried
 
 
 class ArrivalBlocked(NamedTuple):
-    """A proof that q_T cannot be reached in time: at t_blocked_s every configuration within box_rad (12,)
+    """A proof that q_T cannot be reached in time: at t_blocked_s every configuration within box_rad (nq,)
     of q_T (the arrival box of the remaining T - t_blocked_s) breaks a clearance; geom_a, geom_b block q_T
     itself then, `distance_m` apart (< 0: overlapping); `boxes` sub-boxes were proven."""
 
@@ -46,13 +46,13 @@ class ArrivalBlocked(NamedTuple):
 
 
 def reach_box_rad(tau_s: float, v_max_rad_s: Array, a_max_rad_s2: Array) -> Array:
-    """delta (12,) rad: the farthest each joint can be from where it arrives at rest tau_s later."""
+    """delta (nq,) rad: the farthest each joint can be from where it arrives at rest tau_s later."""
     v, a = np.asarray(v_max_rad_s, dtype=float), np.asarray(a_max_rad_s2, dtype=float)
     return np.where(tau_s <= v / a, 0.5 * a * tau_s**2, v * tau_s - v**2 / (2.0 * a))
 
 
 def rest_to_rest_reach_rad(tau_s: float, v_max_rad_s: Array, a_max_rad_s2: Array) -> Array:
-    """(12,) rad: the farthest each joint can move from rest to rest in tau_s with |qd| <= v, |qdd| <= a (bang-bang:
+    """(nq,) rad: the farthest each joint can move from rest to rest in tau_s with |qd| <= v, |qdd| <= a (bang-bang:
     a tau^2 / 4 while tau <= 2 v / a, then v tau - v^2 / a). Any time law does at most this."""
     return 2.0 * reach_box_rad(max(float(tau_s), 0.0) / 2.0, v_max_rad_s, a_max_rad_s2)  # accelerate, then mirror
 
@@ -68,7 +68,7 @@ def _bounds(checker: SceneChecker, q: Array, t: float) -> tuple[Array, Array]:
 def box_blocked(checker: SceneChecker, lever_T: Array, q_c: Array, half_rad: Array, t_s: float,
                 budget: int = BOX_BUDGET) -> int:
     """Whether every configuration in the box q_c +- half_rad breaks a clearance at t_s: the number of
-    sub-boxes of the proof, or 0 if none was found within the budget. lever_T: (12, n_pairs) m/rad."""
+    sub-boxes of the proof, or 0 if none was found within the budget. lever_T: (nq, n_pairs) m/rad."""
     stack = [(np.asarray(q_c, dtype=float), np.asarray(half_rad, dtype=float))]
     proven = 0
     while stack:

@@ -63,8 +63,8 @@ def _unit_roots(a: Array, b: Array, c: Array) -> Array:
 
 
 class ArrivalSegment(NamedTuple):
-    """The segment of the module docstring: from q_a_rad (12,) at rest at t_a_s to q_b_rad at t_b_s, moving at
-    qd_b_rad_s (12,) there."""
+    """The segment of the module docstring: from q_a_rad (nq,) at rest at t_a_s to q_b_rad at t_b_s, moving at
+    qd_b_rad_s (nq,) there."""
 
     t_a_s: float
     q_a_rad: Array
@@ -81,7 +81,7 @@ class ArrivalSegment(NamedTuple):
         return self.qd_b_rad_s * self.dt_s
 
     def positions(self, tau: Array) -> Array:
-        """q (n, 12) at fractions tau (n,) of the segment."""
+        """q (n, nq) at fractions tau (n,) of the segment."""
         u = np.asarray(tau, dtype=float)
         return self.q_a_rad + np.multiply.outer(_b(u), self.q_b_rad - self.q_a_rad) + np.multiply.outer(
             hermite_end_velocity(u), self.w_rad)
@@ -93,7 +93,7 @@ class ArrivalSegment(NamedTuple):
 
     @property
     def travel_rad(self) -> Array:
-        """|dq| + |w| (12,): the joints' travel bound per unit of bound_progress."""
+        """|dq| + |w| (nq,): the joints' travel bound per unit of bound_progress."""
         return np.abs(self.q_b_rad - self.q_a_rad) + np.abs(self.w_rad)
 
     def sample(self, t_s: Array) -> JointSamples:
@@ -107,7 +107,7 @@ class ArrivalSegment(NamedTuple):
                             (np.multiply.outer(ddb, dq) + np.multiply.outer(ddh, w)) / dt**2)
 
     def peak_rates(self) -> tuple[Array, Array]:
-        """The exact peak |qd| (12,) rad/s and |qdd| (12,) rad/s^2 over the segment, per joint."""
+        """The exact peak |qd| (nq,) rad/s and |qdd| (nq,) rad/s^2 over the segment, per joint."""
         dq, w, dt = self.q_b_rad - self.q_a_rad, self.w_rad, self.dt_s
         # qd dt = b' dq + h' w; its extrema: qdd = 0, i.e. u [(60 dq - 24 w) + (84 w - 180 dq) u + (120 dq - 60 w) u^2].
         speed_u = _unit_roots(120.0 * dq - 60.0 * w, 84.0 * w - 180.0 * dq, 60.0 * dq - 24.0 * w)
@@ -132,7 +132,7 @@ class ArrivalSegment(NamedTuple):
 
 
 class ArrivingTrajectory(NamedTuple):
-    """A rest-to-rest plan to the arrival segment's start, then the segment: t_s (m,), q_rad (m, 12) are all
+    """A rest-to-rest plan to the arrival segment's start, then the segment: t_s (m,), q_rad (m, nq) are all
     the waypoints (the last at T)."""
 
     plan: RestToRestTrajectory

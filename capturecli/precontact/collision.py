@@ -29,6 +29,7 @@ from capturecli.precontact.pairs import PairPolicy, collision_pairs
 from capturecli.precontact.resolution import DISTANCE_TOLERANCE_M, pair_lever_arms_m
 from capturecli.precontact.scene_speeds import SceneSpeeds, pair_bodies
 from capturecli.precontact.scene_track import SceneTrack
+from capturecli.robot.model import load_dual_arm
 from capturecli.robot.scene import MjScene, build_scene
 from capturecli.scenario.motion import Poses
 from capturecli.spatial import Array, quat_wxyz_from_rotation
@@ -74,6 +75,7 @@ class SceneChecker:
     def __init__(self, s: Scenario, *, keep_m: float | None = None, look_ahead_m: float | None = None,
                  tolerance_m: float = DISTANCE_TOLERANCE_M) -> None:
         cfg = s.precontact
+        self.arms = load_dual_arm(s.robot)  # the robot's kinematics and joint limits
         probe = build_scene(s)
         self.policy: PairPolicy = collision_pairs(probe, s)
         self.resolution_m = cfg.edge_resolution_m
@@ -88,7 +90,7 @@ class SceneChecker:
         # distance, the sum of the pair's lever arms against LEVER_REF_M (pairs that barely change, an arm's
         # neighbouring links or the shoulder and the floor, need little; a pair across the arms up to LEVER_CAP
         # times the look-ahead).
-        self.lever_arms_m = pair_lever_arms_m(probe, self.policy)  # (n_pairs, 12) m/rad
+        self.lever_arms_m = pair_lever_arms_m(probe, self.policy)  # (n_pairs, nq) m/rad
         self.speeds = SceneSpeeds(s, probe)
         self.pair_body = pair_bodies([p.geom_b for p in pairs], self.speeds)
         moving = np.append(self.speeds.body_max_m_s(), 0.0)[self.pair_body] > 0.0
@@ -168,7 +170,7 @@ class SceneChecker:
     # ------------------------------------------------------------------ scene at many instants
     def _stack(self, q: Array, t: Array) -> tuple[Array, Array, Array | None]:
         """qpos (n, nq), mocap positions (n, k, 3) and, if an obstacle turns, quaternions (n, k, 4) of the
-        states (q (n, 12) rad, t (n,) s)."""
+        states (q (n, nq) rad, t (n,) s)."""
         n = t.shape[0]
         qpos = np.empty((n, self.model.nq))
         qpos[:] = self._qpos0
@@ -207,7 +209,7 @@ class SceneChecker:
         return hit
 
     def _passes(self, q: Array, t: Array):  # noqa: ANN202 - a generator of nothing, see below
-        """Run the collision pass of each state in turn (q (n, 12) rad, t (n,) s); yields after each one, with
+        """Run the collision pass of each state in turn (q (n, nq) rad, t (n,) s); yields after each one, with
         self.data holding its contacts. Counts one check per state that was run."""
         qpos, mpos, mquat = self._stack(np.atleast_2d(q), np.atleast_1d(t))
         m, d = self.model, self.data
@@ -240,7 +242,7 @@ class SceneChecker:
 
     # ------------------------------------------------------------------ queries
     def slacks(self, q: Array, t: Array, *, stop_below: float | None = None, pairs: Array | None = None) -> Array:
-        """Slack (n, n_pairs) m of states q (n, 12) rad at t (n,) s: a lower bound on each pair's distance
+        """Slack (n, n_pairs) m of states q (n, nq) rad at t (n,) s: a lower bound on each pair's distance
         minus its clearance (its exact distance, less the tolerance, within the look-ahead; the look-ahead
         itself, or the bounding spheres' gap, beyond). With stop_below (at most keep_m), stops at the first state
         whose smallest slack over all pairs is below it and returns the rows before it (fewer rows than states
@@ -328,7 +330,7 @@ class SceneChecker:
         return (columns, slot[columns]) if columns.size else None
 
     def _pass_one(self, q: Array, t: float) -> mujoco.MjData:
-        """MuJoCo's collision pass of one state (q (12,) rad, t s), writing only what changes: the robot's joints
+        """MuJoCo's collision pass of one state (q (nq,) rad, t s), writing only what changes: the robot's joints
         and the scene's bodies (from the prediction, cached per instant, if one is set); the whole stacked
         state when a body turns."""
         d = self.data
@@ -354,7 +356,7 @@ class SceneChecker:
         return d
 
     def state_slack(self, q: Array, t: float, stop_below: float) -> Array | None:
-        """Slack (n_pairs,) m of one state (q (12,) rad, t s) as `slacks`, or None if its smallest slack is below
+        """Slack (n_pairs,) m of one state (q (nq,) rad, t s) as `slacks`, or None if its smallest slack is below
         stop_below (at most keep_m, as the planner passes: a state below the smallest valid distance is None).
         The planner's most frequent query (the new end of each motion): it writes only what changes into
         MuJoCo's data and reads the contacts once (2-3x fewer numpy calls than `slacks` on one state)."""
@@ -417,7 +419,7 @@ class SceneChecker:
         return self.slacks(q, np.array([t]))[0]
 
     def first_collision(self, q: Array, t: Array) -> int:
-        """Index of the first state (in the given order) that is not valid, or -1 if all are (q (n, 12) rad,
+        """Index of the first state (in the given order) that is not valid, or -1 if all are (q (n, nq) rad,
         t (n,) s): one MuJoCo collision pass per state, up to the first invalid one."""
         for i in self._passes(q, t):
             if self._violated():
@@ -425,7 +427,7 @@ class SceneChecker:
         return -1
 
     def is_clear(self, q: Array, t: float) -> bool:
-        """Whether configuration q (12,) is valid at time t (s)."""
+        """Whether configuration q (nq,) is valid at time t (s)."""
         self._pass_one(q, float(t))
         return not self._violated()
 
@@ -440,7 +442,7 @@ class SceneChecker:
         return float(d.contact.dist[:n][keep].min()) if keep.any() else float("inf")
 
     def closest_holding_m(self, q: Array, t: Array, held_geoms: tuple[str, ...]) -> Array:
-        """At states q (n, 12) rad, t (n,) s: (n, 2) m, the smallest distance among the checked pairs without the
+        """At states q (n, nq) rad, t (n,) s: (n, 2) m, the smallest distance among the checked pairs without the
         object, and the smallest between the object and a robot geom other than held_geoms (the palms that hold
         it); inf where no pair is reported within its margin (the carried-trajectory check,
         contact/arm_feasibility.py). The states are stacked at once (one pass per state)."""

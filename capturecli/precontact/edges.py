@@ -87,7 +87,7 @@ class EdgeChecker:
         self.checker = checker
         self.v_max = np.asarray(v_max_rad_s, dtype=float)
         self.a_max = np.asarray(a_max_rad_s2, dtype=float)
-        self.lever_arms_T = np.ascontiguousarray(checker.lever_arms_m.T)  # (12, n_pairs) m/rad
+        self.lever_arms_T = np.ascontiguousarray(checker.lever_arms_m.T)  # (nq, n_pairs) m/rad
         self.speeds = checker.speeds
         self.pair_body = checker.pair_body
         self._pair_speeds = checker.speeds.for_pairs(checker.pair_body)
@@ -267,6 +267,5 @@ class EdgeChecker:
 def scenario_edge_checker(s: Scenario, checker: SceneChecker) -> EdgeChecker:
     """The motion checks of scenario `s`: both arms' joint limits times `precontact.speed_scale`, and the
     checker's pair lever arms and scene speed bounds."""
-    lim, scale = s.robot.limits, s.precontact.speed_scale
-    return EdgeChecker(checker, np.tile(lim.velocity_max_rad_s, 2) * scale,
-                       np.tile(lim.acceleration_max_rad_s2, 2) * scale)
+    lim, scale = checker.arms.limits, s.precontact.speed_scale
+    return EdgeChecker(checker, lim.velocity_max_rad_s * scale, lim.acceleration_max_rad_s2 * scale)

@@ -67,7 +67,7 @@ def palm_riding_twist(s: Scenario, t_s: float, p_world_palm_m: Array) -> Array:
 
 
 def arrival_joint_velocity(arms: DualArm, q_rad: Array, palm_twist: dict[str, Array]) -> Array:
-    """qd (12,) rad/s at q_rad that gives each palm its twist (world axes at the palm origin)."""
+    """qd (nq,) rad/s at q_rad that gives each palm its twist (world axes at the palm origin)."""
     qd = np.zeros(arms.nq)
     for arm in ARMS:
         J = palm_jacobian(arms, arms.new_data(), q_rad, arm, "local_world_aligned")
@@ -98,14 +98,13 @@ def moving_arrival(s: Scenario, arms: DualArm, checker: SceneChecker, posture: P
     """The ride start and the arrival segment of ride_s (s) to `posture`, each palm lead_m (m) further out, a palm the
     object moves towards front_extra_m more (module docstring). Raises StageFailed when a palm cannot reach its ride
     start, the ride start is in collision, or a posture is singular."""
-    lim = s.robot.limits
     T = s.phases.precontact_end_s
     t_r = T - ride_s
     alpha = travel_fractions(s)
     leads = {arm: lead_m + (front_extra_m if v_n > 1e-9 else 0.0) for arm, v_n in approach_speeds_m_s(s).items()}
     twists = {arm: palm_riding_twist(s, T, posture.grasps[arm].T_world_palm.translation) for arm in ARMS}
     qd_T = arrival_joint_velocity(arms, posture.q_rad, twists)
-    lo, hi = np.asarray(lim.position_min_rad), np.asarray(lim.position_max_rad)
+    lo, hi = arms.limits.position_min_rad, arms.limits.position_max_rad
     q = posture.q_rad.copy()
     for arm in ARMS:
         roll = posture.grasps[arm].roll_rad
@@ -114,7 +113,7 @@ def moving_arrival(s: Scenario, arms: DualArm, checker: SceneChecker, posture: P
             t_target = T - f * alpha[arm] * ride_s
             target = object_placement_at(s, t_target) * palm_in_object(s, arm, s.contact.standoff_m + f * leads[arm],
                                                                           roll)
-            r = solve_palm_ik(arms, arm, target, q, lim, tol=1e-9)
+            r = solve_palm_ik(arms, arm, target, q, arms.arm_limits(arm), tol=1e-9)
             if not r.converged:
                 where = np.round(target.translation, 3).tolist()
                 raise StageFailed(
@@ -123,7 +122,7 @@ def moving_arrival(s: Scenario, arms: DualArm, checker: SceneChecker, posture: P
                     f"has no IK solution near the pre-contact posture (pose error {r.error:.3g})")
             q = r.q_rad
         sl = arms.q_slice[arm]
-        q[sl] = closest_turn(q[sl], posture.q_rad[sl], lo, hi)
+        q[sl] = closest_turn(q[sl], posture.q_rad[sl], lo[sl], hi[sl])
     if not checker.is_clear(q, t_r):
         worst = checker.contacts(q, t_r)
         raise StageFailed(

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Literal, NamedTuple
 import mujoco
 import numpy as np
 
+from capturecli.robot.model import load_dual_arm
 from capturecli.robot.scene import set_robot
 
 if TYPE_CHECKING:
@@ -58,11 +59,25 @@ def _adjacent(m: mujoco.MjModel, a: int, b: int) -> bool:
     return ba == bb or int(m.body_parentid[ba]) == bb or int(m.body_parentid[bb]) == ba
 
 
+def _joints_apart(m: mujoco.MjModel, a: int, b: int) -> int:
+    """How many joints lie on the kinematic tree's path between geoms a and b's bodies."""
+    def up(body: int) -> list[int]:
+        out = [body]
+        while body:
+            body = int(m.body_parentid[body])
+            out.append(body)
+        return out
+    pa, pb = up(int(m.geom_bodyid[a])), up(int(m.geom_bodyid[b]))
+    common = next(x for x in pa if x in set(pb))
+    return sum(int(m.body_jntnum[x]) for x in pa[:pa.index(common)] + pb[:pb.index(common)])
+
+
 def _distance_spread(scene: MjScene, s: Scenario, pairs: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
     """Smallest and largest distance of each robot pair over random configurations within the joint limits."""
     m, d = scene.model, scene.new_data()
-    lo = np.maximum(np.tile(s.robot.limits.position_min_rad, 2), -np.pi)
-    hi = np.minimum(np.tile(s.robot.limits.position_max_rad, 2), np.pi)
+    lim = load_dual_arm(s.robot).limits
+    lo = np.maximum(lim.position_min_rad, -np.pi)
+    hi = np.minimum(lim.position_max_rad, np.pi)
     rng = np.random.default_rng(0)
     dist = np.empty((STRUCTURAL_SAMPLES, len(pairs)))
     for k in range(STRUCTURAL_SAMPLES):
@@ -77,7 +92,7 @@ def collision_pairs(scene: MjScene, s: Scenario) -> PairPolicy:
     """The pairs the pre-contact plan checks in scenario `s` (see the module docstring for the rules)."""
     m = scene.model
     cfg = s.precontact
-    robot = sorted(scene.robot_geoms)
+    robot = sorted(g for g in scene.robot_geoms if m.geom_contype[g] or m.geom_conaffinity[g])  # not visual ones
     moving = [g for g in robot if _moving(m, g)]
     # Scene geoms that collide with nothing (a platform that is no body, scenario platform.solid: false) are left out.
     others = [g for g in range(m.ngeom) if g not in scene.robot_geoms and (m.geom_contype[g] or m.geom_conaffinity[g])]
@@ -89,8 +104,10 @@ def collision_pairs(scene: MjScene, s: Scenario) -> PairPolicy:
                 checked.append(CollisionPair(name[a], name[b], cfg.object_clearance_m, "object"))
             else:
                 checked.append(CollisionPair(name[a], name[b], cfg.clearance_m, "scene"))
+    skip = load_dual_arm(s.robot).self_collision_skip_joints
     candidates = [(a, b) for a in moving for b in robot
-                  if not (b in moving and b <= a) and not _adjacent(m, a, b)]
+                  if not (b in moving and b <= a) and not _adjacent(m, a, b)
+                  and (skip <= 1 or _joints_apart(m, a, b) > skip)]
     d_min, d_max = _distance_spread(scene, s, candidates)
     structural = []
     for (a, b), lo, hi in zip(candidates, d_min, d_max, strict=True):

@@ -112,7 +112,7 @@ def _pose(T: pin.SE3) -> dict[str, list[float]]:
 
 
 def palm_track(s: Scenario, q_rad: Array, t_s: Array) -> PalmTrack:
-    """World poses of both palm sites at configurations q_rad (n, 12)."""
+    """World poses of both palm sites at configurations q_rad (n, nq)."""
     arms = load_dual_arm(s.robot)
     data = arms.new_data()
     p = {a: np.empty((len(t_s), 3)) for a in ARMS}
@@ -150,7 +150,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
     re-planned from derived seeds when the result cannot be timed within the acceleration limits. Raises
     StageFailed (TimedOut on the deadline)."""
     step = on_step or (lambda _: None)
-    cfg, lim = s.precontact, s.robot.limits
+    cfg, lim = s.precontact, edges.checker.arms.limits
     T = s.phases.precontact_end_s if t_goal_s is None else t_goal_s
     v_max, a_max = edges.v_max, edges.a_max
     _refuse_out_of_time(q0, q_T, T, v_max, a_max, t_goal_s is not None)
@@ -164,7 +164,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
         attempts += 1
         doing = "planning (RRT-Connect)"
         path, stats = plan_space_time(
-            edges, q0, q_T, T, np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2),
+            edges, q0, q_T, T, lim.position_min_rad, lim.position_max_rad,
             planner_range=cfg.planner_range, time_weight=cfg.time_weight, timeout_s=max(deadline.remaining_s(), 0.0),
             seed=attempt_seed,
         )
@@ -205,7 +205,7 @@ def plan_precontact(s: Scenario, *, timeout_s: float = DEFAULT_TIMEOUT_S, on_ste
     step = on_step or (lambda _: None)
     cfg = s.precontact
     T = s.phases.precontact_end_s
-    q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
+    q0 = s.robot.q_init_rad
 
     step("collision model")
     refuse_obstacle_hits(s, f"scenario {s.name!r}")
@@ -251,9 +251,9 @@ ARRIVAL_SCAN_SAMPLES = 401  # states of a refused arrival segment scanned for th
 
 def _refuse_blocked(s: Scenario, checker: SceneChecker, edges: EdgeChecker, q_goal: Array, t_goal_s: float) -> None:
     """Infeasible (with its proof) when arriving at q_goal at rest by t_goal_s is impossible (arrival.py)."""
-    lim = s.robot.limits
+    lim = checker.arms.limits
     proof = blocked_arrival(checker, edges.lever_arms_T, q_goal, t_goal_s, edges.v_max, edges.a_max,
-                            np.tile(lim.position_min_rad, 2), np.tile(lim.position_max_rad, 2))
+                            lim.position_min_rad, lim.position_max_rad)
     if proof is not None:
         raise _impossible(s, proof, edges.v_max, edges.a_max, t_goal_s)
 

@@ -1,6 +1,6 @@
 """Planning in time-configuration space (paper section II, eq 1): OMPL's SpaceTimeStateSpace and RRT-Connect.
 
-States are (q, t): the 12 joint angles of both arms and time. The start is (q_init, 0), the goal exactly
+States are (q, t): the joint angles of both arms and time. The start is (q_init, 0), the goal exactly
 (q_T, T). RRT-Connect grows one tree forward from the start and one backward from the goal; every motion
 goes through `EdgeChecker.motion_valid` (a directed MotionValidator: forward in time, within the joints'
 average speed limits, keeping every clearance at every instant under the time law). SpaceTimeStateSpace's
@@ -33,7 +33,7 @@ from capturecli.spatial import Array
 
 
 class SpaceTimePath(NamedTuple):
-    """A solution of eq 1: waypoints t_s (m,) strictly increasing from the start time (0) to T, q_rad (m, 12)."""
+    """A solution of eq 1: waypoints t_s (m,) strictly increasing from the start time (0) to T, q_rad (m, nq)."""
 
     t_s: Array
     q_rad: Array

@@ -23,6 +23,7 @@ from capturecli.robot.grasp import palm_in_object
 from capturecli.robot.ik import STALL_ITERATIONS, solve_palm_ik
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import DualArm, palm_jacobian, palm_placement
+from capturecli.robot.redundancy import relax_posture
 from capturecli.robot.workspace import reach_bound_m, shoulder_distance_m
 from capturecli.scenario.env import object_pose_riding
 from capturecli.spatial import Array
@@ -47,7 +48,7 @@ class PalmGrasp(NamedTuple):
 
 
 class PrecontactPosture(NamedTuple):
-    """q_T (12,) rad, the palms' placements, the object at T, how many IK solutions were compared, and those
+    """q_T (nq,) rad, the palms' placements, the object at T, how many IK solutions were compared, and those
     solutions per arm as (palm roll (rad), the arm's joint angles (6,)): starts for a later search."""
 
     q_rad: Array
@@ -114,8 +115,8 @@ def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: flo
 
 def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Array, rng: np.random.Generator,
                    deadline: Deadline | None, starts: list[tuple[float, Array]] | None = None) -> list[_Solution]:
-    cfg, lim = s.precontact, s.robot.limits
-    lo, hi = np.asarray(lim.position_min_rad), np.asarray(lim.position_max_rad)
+    cfg, lim = s.precontact, arms.arm_limits(arm)
+    lo, hi = lim.position_min_rad, lim.position_max_rad
     sl = arms.q_slice[arm]
 
     def target(roll: float) -> pin.SE3:
@@ -127,7 +128,7 @@ def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Arr
     if dist > reach:
         raise _unreachable(s, arm, target(rolls[0]), dist, reach, None)
     if starts is None:
-        seeds = [q0] + [rng.uniform(-np.pi, np.pi, 12) for _ in range(cfg.ik_seeds - 1)]
+        seeds = [q0] + [rng.uniform(-np.pi, np.pi, arms.nq) for _ in range(cfg.ik_seeds - 1)]
         tries = [(float(roll), seed) for roll in rolls for seed in seeds]
     else:  # each known solution, moved onto the new target (its branch), and the reference posture
         tries = [(float(roll), q0) for roll in rolls]
@@ -150,7 +151,7 @@ def _arm_solutions(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q0: Arr
             best = pose_error(palm_placement(arms, arms.scratch, r.q_rad, arm), goal)
         if not r.converged:
             continue
-        q_arm = closest_turn(r.q_rad[sl], q0[sl], lo, hi)
+        q_arm = closest_turn(relax_posture(arms, arm, r.q_rad, goal, IK_TOL)[sl], q0[sl], lo, hi)
         if not any(np.abs(q_arm - f.q_arm).max() < 1e-6 for f in found):
             found.append(_Solution(q_arm, roll, float(np.linalg.norm(q_arm - q0[sl]))))
     if not found:
@@ -163,18 +164,19 @@ def _refine_roll(s: Scenario, arms: DualArm, arm: str, T_w_o: pin.SE3, q: Array,
     """The roll that leaves wrist 3 where it starts. The palm's normal is wrist 3's axis (tool0's z), so
     turning the palm about its normal by d is turning wrist 3 by d with every other joint unchanged: the
     exact best roll for this IK branch is sol.roll + (q0_w3 - q_w3). Checked by forward kinematics."""
-    lim, sl = s.robot.limits, arms.q_slice[arm]
+    lim, sl = arms.arm_limits(arm), arms.q_slice[arm]
     q_arm = sol.q_arm.copy()
-    turn = float(q0[sl][5] - q_arm[5])
-    if abs(turn) < ROLL_GAIN_RAD or not lim.position_min_rad[5] <= q0[sl][5] <= lim.position_max_rad[5]:
+    last = q_arm.size - 1  # the UR5's wrist 3; an arm whose last joint does not turn the palm fails the check below
+    turn = float(q0[sl][last] - q_arm[last])
+    if abs(turn) < ROLL_GAIN_RAD or not lim.position_min_rad[last] <= q0[sl][last] <= lim.position_max_rad[last]:
         return sol
-    q_arm[5] = q0[sl][5]
+    q_arm[last] = q0[sl][last]
     roll = float(np.arctan2(np.sin(sol.roll_rad + turn), np.cos(sol.roll_rad + turn)))
     q_full = q.copy()
     q_full[sl] = q_arm
     target = T_w_o * palm_in_object(s, arm, s.contact.standoff_m, roll)
     reached = palm_placement(arms, arms.scratch, q_full, arm)
-    if np.linalg.norm(pin.log6(reached.inverse() * target).vector) > 1e-8:  # pragma: no cover - geometry guard
+    if np.linalg.norm(pin.log6(reached.inverse() * target).vector) > 1e-8:  # the last joint does not turn the palm
         return sol
     return _Solution(q_arm, roll, float(np.linalg.norm(q_arm - q0[sl])))
 
@@ -209,7 +211,7 @@ def precontact_posture(s: Scenario, arms: DualArm, checker: SceneChecker, deadli
     (closedloop/retarget.py)."""
     T = s.phases.precontact_end_s
     T_w_o = object_placement_at(s, T) if T_world_object is None else T_world_object
-    q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad] if q_ref_rad is None else np.asarray(q_ref_rad)
+    q0 = s.robot.q_init_rad if q_ref_rad is None else np.asarray(q_ref_rad)
     rng = np.random.default_rng(s.seed)
     sols = {arm: _arm_solutions(s, arms, arm, T_w_o, q0, rng, deadline, None if starts is None else starts[arm])
             for arm in ARMS}

@@ -109,7 +109,7 @@ class CoalScene:
             gd.oMg[i] = pin.SE3(R[k], p[k])
 
     def pair_distances(self, q_rad: Array, t_s: float) -> Array:
-        """Distance (m) of every policy pair at configuration q (12,) and time t (in policy order)."""
+        """Distance (m) of every policy pair at configuration q (nq,) and time t (in policy order)."""
         gd = self._all_pairs
         pin.forwardKinematics(self.model, self.data, np.asarray(q_rad, dtype=float))
         self.place(gd, self.scene_poses(np.array([t_s])), 0)
@@ -117,7 +117,9 @@ class CoalScene:
         return np.array([gd.distanceResults[k].min_distance for k in range(len(self.pairs))])
 
 
-RECHECK_BLOCK = 256  # samples between two looks at the deadline
+# Samples between two looks at the deadline: every one (a look costs ~0.1 us; one sample of a robot whose collision
+# geometry is meshes took up to 1 s, measured on TIAGo Pro, and 256 of them overran a 60 s timeout by 3 minutes).
+RECHECK_BLOCK = 1
 
 
 def recheck_times(t0_s: float, t1_s: float, rate_hz: float) -> Array:

@@ -44,8 +44,8 @@ def check_margin_m(clearance_m: float, resolution_m: float) -> float:
 
 
 def _upstream_joints(scene: MjScene) -> tuple[Array, Array]:
-    """For every geom g and robot joint i (left then right): whether joint i moves g (ngeom, 12) bool, and the
-    chain length from joint i's anchor to g's bounding sphere (ngeom, 12) m (0 where i does not move g)."""
+    """For every geom g and robot joint i (left then right): whether joint i moves g (ngeom, nq) bool, and the
+    chain length from joint i's anchor to g's bounding sphere (ngeom, nq) m (0 where i does not move g)."""
     m = scene.model
     qpos_to_joint = {int(m.jnt_qposadr[j]): j for j in range(m.njnt)}
     moves = np.zeros((m.ngeom, len(scene.robot_qpos)), dtype=bool)
@@ -68,7 +68,7 @@ def _upstream_joints(scene: MjScene) -> tuple[Array, Array]:
 
 
 def geom_lever_arms_m(scene: MjScene) -> Array:
-    """r (ngeom, 12) m: an upper bound, valid in every configuration, on the distance of any point of geom g
+    """r (ngeom, nq) m: an upper bound, valid in every configuration, on the distance of any point of geom g
     from the axis of robot joint i (left then right); 0 where joint i does not move geom g.
 
     The distance from the joint's anchor to a geom point is at most the sum of the body offsets along the
@@ -93,7 +93,7 @@ def _symmetric_about(m: mujoco.MjModel, d: mujoco.MjData, g: int, anchor: Array,
 
 
 def pair_lever_arms_m(scene: MjScene, policy: PairPolicy) -> Array:
-    """L (n_pairs, 12) m: for every checked pair, |d distance| <= L @ |dq| + (scene motion) for a joint step dq.
+    """L (n_pairs, nq) m: for every checked pair, |d distance| <= L @ |dq| + (scene motion) for a joint step dq.
 
     A robot geom against the scene: its own lever arms. Two robot geoms: the joints that move exactly one
     of them, with that one's lever arm (joints moving both keep their distance; see the module docstring).

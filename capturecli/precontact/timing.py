@@ -53,7 +53,7 @@ def segment_within_limits(dq_rad: Array, dt_s: float, v_max_rad_s: Array, a_max_
 
 
 class JointSamples(NamedTuple):
-    """Joint positions (n, 12) rad, velocities (n, 12) rad/s and accelerations (n, 12) rad/s^2 at t_s (n,)."""
+    """Joint positions (n, nq) rad, velocities (n, nq) rad/s and accelerations (n, nq) rad/s^2 at t_s (n,)."""
 
     t_s: Array
     q_rad: Array
@@ -92,7 +92,7 @@ class TimeLaw(Protocol):
 
 
 class RestToRestTrajectory(NamedTuple):
-    """Timed waypoints t_s (m,) strictly increasing and q_rad (m, 12), joined by rest-to-rest quintics."""
+    """Timed waypoints t_s (m,) strictly increasing and q_rad (m, nq), joined by rest-to-rest quintics."""
 
     t_s: Array
     q_rad: Array

@@ -33,7 +33,9 @@ _ARM_PATH = {"left": "tab:blue", "right": "tab:red"}
 
 
 def _legend_handles(s: Scenario, palms: bool) -> list[Line2D | Patch]:
-    h: list[Line2D | Patch] = [Patch(color=_ROBOT_RGB, label="arm links (collision capsules)"),
+    # the dual UR5's links are collision capsules; a robot file's may be any shape (boxes for Valkyrie)
+    links = "arm links (collision capsules)" if s.robot.is_dual_ur5 else "robot links (collision geometry)"
+    h: list[Line2D | Patch] = [Patch(color=_ROBOT_RGB, label=links),
                                Patch(color=_PALM_RGB, label="palms (force/torque sensor + plate)"),
                                Patch(color=_COLOURS["object"], alpha=0.6, label=f"box ({s.object.mass_kg:g} kg)"),
                                Patch(color=_COLOURS["platform"], alpha=0.4 if s.platform.solid else 0.1,
@@ -47,7 +49,8 @@ def _legend_handles(s: Scenario, palms: bool) -> list[Line2D | Patch]:
 
 
 class CaptureState(NamedTuple):
-    """Everything Fig 5 draws, at n instants: joint angles (n, 12), box and platform poses in W."""
+    """Everything Fig 5 draws, at n instants: joint angles (n, nq) in the robot's q order, box and platform
+    poses in W."""
 
     t_s: Array
     q_rad: Array

@@ -18,12 +18,13 @@ _COLOURS = {"robot": (150, 160, 175), "palm": (40, 40, 55), "object": (190, 140,
             "platform": (75, 115, 180), "obstacle": (215, 75, 50)}
 
 
-def _colour(name: str) -> tuple[int, int, int]:
+def _colour(name: str, palm: bool = False) -> tuple[int, int, int]:
+    """A body's colour by its name; `palm`: a palm plate's body (a robot file's may be named otherwise)."""
     if name.startswith("obstacle_"):
         return _COLOURS["obstacle"]
     if name in ("object", "platform"):
         return _COLOURS[name]
-    return _COLOURS["palm"] if "palm" in name or "_ft" in name else _COLOURS["robot"]
+    return _COLOURS["palm"] if palm or "palm" in name or "_ft" in name else _COLOURS["robot"]
 
 
 def body_entity(model: mujoco.MjModel, body: int) -> str:
@@ -40,6 +41,7 @@ def xyzw(q_wxyz: Array) -> Array:
 def log_geometry(sender: ColumnSender, scene: MjScene, bodies: list[int]) -> None:
     """Log the collision geoms of `bodies`, static, each under <body entity>/<geom name>."""
     m = scene.model
+    palms = set(scene.palm_bodies.values())
     for g in range(m.ngeom):
         b = int(m.geom_bodyid[g])
         if b not in bodies:
@@ -48,7 +50,7 @@ def log_geometry(sender: ColumnSender, scene: MjScene, bodies: list[int]) -> Non
         path = f"{body_entity(m, b)}/{name}"
         sender.static(path, rr.Transform3D(translation=m.geom_pos[g], quaternion=xyzw(m.geom_quat[g])))
         size, kind = m.geom_size[g], m.geom_type[g]
-        colour: tuple[int, ...] = _colour(m.body(b).name)
+        colour: tuple[int, ...] = _colour(m.body(b).name, b in palms)
         if m.body(b).name == "platform" and m.geom_rgba[g, 3] < 1.0:  # no body (platform.solid: false): a ghost
             colour = (*colour, int(round(255 * float(m.geom_rgba[g, 3]))))
         if kind == mujoco.mjtGeom.mjGEOM_CAPSULE:

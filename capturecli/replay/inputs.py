@@ -80,8 +80,8 @@ class ReplayInputs:
         return out + ([self.sim.artifact] if self.sim else [])
 
 
-def _plan_input(a: Artifact) -> PlanInput:
-    plan = read_precontact_plan(a.path)
+def _plan_input(a: Artifact, scenario: Scenario | None = None) -> PlanInput:
+    plan = read_precontact_plan(a.path, scenario)
     palms = a.table(PALMS_TOPIC)
     arms = ("left", "right")
     return PlanInput(a, plan, {x: palms[f"{x}_position_m"] for x in arms}, {x: palms[f"{x}_quat_wxyz"] for x in arms})
@@ -89,7 +89,7 @@ def _plan_input(a: Artifact) -> PlanInput:
 
 def load_inputs(paths: Sequence[str | Path]) -> ReplayInputs:
     """Open and check every artifact (BadInput, exit 2, on a damaged or foreign file, an unknown kind, two of a
-    kind, or artifacts of different scenarios)."""
+    kind, artifacts of different scenarios, or joint vectors of other joints than the scenario's robot has)."""
     if not paths:
         raise BadInput("no artifacts given; pass one or more .mcap files written by capture.")
     opened = [open_artifact(p) for p in paths]
@@ -120,7 +120,7 @@ def load_inputs(paths: Sequence[str | Path]) -> ReplayInputs:
         elif a.kind == PRECONTACT_PLAN.name:
             if plan is not None:
                 raise twice(a, a.kind)
-            plan = _plan_input(a)
+            plan = _plan_input(a, base)
         elif a.kind == POSTCONTACT_TRAJECTORY.name:
             post = PostInput(a, read_postcontact_trajectory(a.path))
             if post.method in posts:
@@ -131,7 +131,7 @@ def load_inputs(paths: Sequence[str | Path]) -> ReplayInputs:
         elif a.kind == SIMULATION_LOG.name:
             if sim is not None:
                 raise twice(a, a.kind)
-            record, summary = read_simulation_log(a.path)
+            record, summary = read_simulation_log(a.path, base)
             sim = SimInput(a, record, summary)
         else:
             raise BadInput(f"{a.path}: a {a.kind!r} artifact, which replay does not show; it shows "

@@ -109,12 +109,13 @@ def optimise(s: Scenario, output: Path, method: str) -> Optimisation:
     return Optimisation(s, method, output, str(r.summary.get("status", "solved")))
 
 
-def plan_offset_rad(run: int, seed: int = FIG6_SEED, scale_rad: float = FIG6_OFFSET_RAD) -> np.ndarray:
-    """The joint offset (12,) of Fig 6's perturbed run `run` (run 0: none): uniform in +-scale_rad, drawn from
-    a generator seeded (seed, run), the same for every setting and method (the runs are paired)."""
+def plan_offset_rad(run: int, seed: int = FIG6_SEED, scale_rad: float = FIG6_OFFSET_RAD, *, nq: int) -> np.ndarray:
+    """The joint offset (nq,) of Fig 6's perturbed run `run` (run 0: none) for a robot of nq joints: uniform in
+    +-scale_rad, drawn from a generator seeded (seed, run), the same for every setting and method (the runs
+    are paired)."""
     if run == 0:
-        return np.zeros(12)
-    return np.random.default_rng([seed, run]).uniform(-scale_rad, scale_rad, 12)
+        return np.zeros(nq)
+    return np.random.default_rng([seed, run]).uniform(-scale_rad, scale_rad, nq)
 
 
 def fig6_spread(run: PaperRun, settings: dict[str, Scenario], runs: int) -> list[dict[str, Any]]:
@@ -133,11 +134,13 @@ def fig6_spread(run: PaperRun, settings: dict[str, Scenario], runs: int) -> list
             if not sim.is_file():
                 continue
             sm = open_artifact(sim).summary
-            records.append(_spread_record(name, method, 0, str(sim.relative_to(run.out)), np.zeros(12), sm))
             plan: PrecontactPlan = read_precontact_plan(d / "pre.mcap", s)
+            nq = plan.q_rad.shape[1]
+            records.append(_spread_record(name, method, 0, str(sim.relative_to(run.out)), plan_offset_rad(0, nq=nq),
+                                          sm))
             post = read_postcontact_trajectory(d / "post.mcap", s)
             for i in range(1, runs):
-                off = plan_offset_rad(i)
+                off = plan_offset_rad(i, nq=nq)
                 m = capture_metrics(s, simulate_capture(s, dataclasses.replace(plan, q_rad=plan.q_rad + off), post))
                 records.append(_spread_record(name, method, i, "perturbed plan", off, m._asdict()))
     return records

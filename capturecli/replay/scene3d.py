@@ -112,7 +112,7 @@ def log_robot(sender: ColumnSender, inp: ReplayInputs, scene: MjScene) -> str:
         t, q, source = inp.plan.plan.t_s, inp.plan.plan.q_rad, "plan"
     else:
         s = inp.scenario
-        q0 = np.r_[s.robot.arm("left").q_init_rad, s.robot.arm("right").q_init_rad]
+        q0 = np.asarray(s.robot.q_init_rad, dtype=float)  # (nq,) [left, right]
         pos, quat = body_poses(scene, np.zeros(1), lambda d, _t, _i: set_robot(scene, d, q0), bodies)
         log_static_poses(sender, scene, bodies, pos[0], quat[0])
         return "q_init (no joint angles in these artifacts)"

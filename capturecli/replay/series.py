@@ -5,7 +5,8 @@ plots/tracking/box_error_mm              |box centroid - its reference| (mm, W);
 plots/tracking/relative_error_mm         relative palm position error (mm, frame a)
 plots/palm_force/<arm>                   |f| sensed at each palm at the control instants (N); <arm>_peak: the
                                          largest over the physics steps of the period
-plots/joints/{q,qd}/<arm>                measured joint angles (rad) and speeds (rad/s), simulation
+plots/joints/{q,qd}/<arm>                measured joint angles (rad) and speeds (rad/s), simulation: one series
+                                         per joint of the arm, named after it (the robot's joint names)
 plots/phase                              phase code (0 pre-contact, 1 approach, 2 squeeze, 3 post-contact)
 plots/plan/{q,qd}/<arm>                  the pre-contact plan
 plots/post/<method>/...                  position_m (frame P), force_<arm>_n (frame O), squeeze_ramp_n
@@ -16,11 +17,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from capturecli.artifacts.joints import JointLayout, artifact_layout, robot_layout
 from capturecli.artifacts.simulation_log import PHASE_NAMES
 from capturecli.replay.columns import ColumnSender
 from capturecli.replay.inputs import PostInput, ReplayInputs, SimInput
 from capturecli.replay.tracks import ARMS, squeeze_n
-from capturecli.robot.model import arm_joint_names
 from capturecli.spatial import Array
 
 EVENTS = "events"
@@ -28,14 +29,18 @@ _XYZ = ("x", "y", "z")
 _FAILURES = {"contact_lost", "no_contact", "slip", "dropped", "joint_limit", "collision", "unstable"}
 
 
-def _joints(sender: ColumnSender, prefix: str, t: Array, q: Array, qd: Array) -> None:
-    for a, arm in enumerate(ARMS):
-        names = arm_joint_names(arm)
-        sender.scalars(f"{prefix}/q/{arm}", t, q[:, 6 * a:6 * a + 6], [f"{n} (rad)" for n in names])
-        sender.scalars(f"{prefix}/qd/{arm}", t, qd[:, 6 * a:6 * a + 6], [f"{n} (rad/s)" for n in names])
+def _joints(sender: ColumnSender, prefix: str, t: Array, q: Array, qd: Array, joints: JointLayout) -> None:
+    """Each arm's joint angles (n, nq) and speeds as one series per joint, named after it."""
+    for arm in ARMS:
+        names, sl = joints.names[arm], joints.q_slice(arm)
+        sender.scalars(f"{prefix}/q/{arm}", t, q[:, sl], [f"{n} (rad)" for n in names])
+        sender.scalars(f"{prefix}/qd/{arm}", t, qd[:, sl], [f"{n} (rad/s)" for n in names])
 
 
-def log_simulation(sender: ColumnSender, sim: SimInput) -> None:
+def log_simulation(sender: ColumnSender, sim: SimInput, joints: JointLayout | None = None) -> None:
+    """The simulation log's series; joints: its joint vectors' layout (default: the artifact's,
+    artifacts.joints)."""
+    joints = joints if joints is not None else artifact_layout(sim.artifact)
     r = sim.record
     t = r.t_s
     sender.scalars("plots/relative_force/desired_n", t, squeeze_n(r.F_rd), ["desired squeeze -F_rd,z (N)"],
@@ -51,7 +56,7 @@ def log_simulation(sender: ColumnSender, sim: SimInput) -> None:
         f = np.linalg.norm(r.wrench_measured[arm][:, :3], axis=1)
         sender.scalars(f"plots/palm_force/{arm}", t, f, [f"{arm} palm |f| (N)"])
         sender.scalars(f"plots/palm_force/{arm}_peak", t, r.peak_force_n[arm], [f"{arm} palm peak |f| (N)"])
-    _joints(sender, "plots/joints", t, r.q_rad, r.qd_rad_s)
+    _joints(sender, "plots/joints", t, r.q_rad, r.qd_rad_s, joints)
     sender.scalars("plots/phase", t, r.phase.astype(float), ["phase (0 pre, 1 approach, 2 squeeze, 3 post)"])
     starts = np.flatnonzero(np.r_[True, np.diff(r.phase) != 0])
     texts = [f"phase: {PHASE_NAMES[int(r.phase[i])]} starts" for i in starts]
@@ -82,12 +87,13 @@ def log_post(sender: ColumnSender, post: PostInput) -> None:
 
 
 def log_series(sender: ColumnSender, inp: ReplayInputs) -> None:
-    """Every time series the given artifacts hold."""
+    """Every time series the given artifacts hold (joints named after the scenario's robot's)."""
+    joints = robot_layout(inp.scenario.robot)  # the scene's robot (replay.inputs checks the artifacts')
     if inp.sim is not None:
-        log_simulation(sender, inp.sim)
+        log_simulation(sender, inp.sim, joints)
     if inp.plan is not None:
         p = inp.plan.plan
-        _joints(sender, "plots/plan", p.t_s, p.q_rad, p.qd_rad_s)
+        _joints(sender, "plots/plan", p.t_s, p.q_rad, p.qd_rad_s, joints)
         sender.text_log(f"{EVENTS}/plan", p.t_s[-1:], [
             f"plan: pre-contact posture reached (planned in {p.summary.get('planning_time_s', 0) * 1e3:.0f} ms, "
             f"min clearance {p.summary.get('min_clearance_m', 0) * 1e3:.1f} mm)"], ["INFO"])

@@ -27,6 +27,7 @@ MAX_PATH_CHARS = 4096
 MAX_PLATE_RADIUS_M = 0.5
 MAX_PLATE_THICKNESS_M = 0.1
 MAX_DAMPING_RATIO = 10.0
+MAX_SKIP_JOINTS = 4
 
 Name = Annotated[str, Field(min_length=1, max_length=MAX_NAME_CHARS, pattern=r"^[^\s]+$")]
 JointList = Annotated[list[Name], Field(max_length=MAX_ARM_JOINTS)]
@@ -134,6 +135,10 @@ class RobotDescription(Model):
     lock_unlisted: bool = Field(True, description="lock every joint in no arm and not in `locked` at 0")
     collision: Literal["model", "primitives"] = Field(
         "model", description="collision geometry: the model's own, or each mesh replaced by a fitted capsule")
+    self_collision_skip_joints: Annotated[int, Field(ge=1, le=MAX_SKIP_JOINTS)] = Field(
+        1, description="robot parts at most this many joints apart along the kinematic tree are not kept apart by "
+        "the planner (1: a link and its parent; 2 also a link and its grandparent, for collision shapes that "
+        "overlap across a joint pair such as a shoulder's)")
 
     @model_validator(mode="after")
     def _joints_used_once(self) -> RobotDescription:

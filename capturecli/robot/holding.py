@@ -53,8 +53,16 @@ def box_motion(traj: ObjectTrajectory, rows: Array) -> BoxMotion:
     return BoxMotion(traj.xdot[rows, :3], w, traj.xddot[rows, :3], alpha)
 
 
+def _task_solve(J: Array, b: Array) -> Array:
+    """The joint rates that give a palm the 6-D rate b: J^-1 b for a 6-joint arm, the least-norm J^T (J J^T)^-1 b
+    for a redundant one (its null-space motion left out)."""
+    if J.shape[0] == J.shape[1]:
+        return np.linalg.solve(J, b)
+    return J.T @ np.linalg.solve(J @ J.T, b)
+
+
 class JointMotion(NamedTuple):
-    """Both arms' joint speeds qd (12,) rad/s, accelerations qdd (12,) rad/s^2 and torques tau (12,) N m."""
+    """Both arms' joint speeds qd (nq,) rad/s, accelerations qdd (nq,) rad/s^2 and torques tau (nq,) N m."""
 
     qd: Array
     qdd: Array
@@ -72,25 +80,25 @@ class ArmDynamics:
 
     def holding(self, q_rad: Array, T_W_O: pin.SE3, T_O_palm: dict[str, pin.SE3], box: BoxMotion,
                 wrench_O: dict[str, Array]) -> JointMotion:
-        """The joints of both arms holding the box at T_W_O with their palms at T_O_palm (the posture q_rad (12,)
+        """The joints of both arms holding the box at T_W_O with their palms at T_O_palm (the posture q_rad (nq,)
         puts them there) while it moves with `box` (one instant) and each palm applies wrench_O[arm] = [f (N);
         m (N m)] to it, about the palm origin, in O (the module docstring has the formulas and the sign)."""
         am, model, data = self.arm_model, self.model, self.data
         v, w, a, alpha = box
-        qd, qdd = np.zeros(12), np.zeros(12)
+        qd, qdd = np.zeros(am.nq), np.zeros(am.nq)
         r = {arm: T_W_O.rotation @ T_O_palm[arm].translation for arm in ARMS}
         pin.computeJointJacobians(model, data, q_rad)
         pin.updateFramePlacements(model, data)
         J = {arm: pin.getFrameJacobian(model, data, am.palm_frame[arm], pin.LOCAL_WORLD_ALIGNED)[:, am.q_slice[arm]]
              for arm in ARMS}
         for arm in ARMS:
-            qd[am.q_slice[arm]] = np.linalg.solve(J[arm], np.r_[v + _cross(w, r[arm]), w])
-        pin.forwardKinematics(model, data, q_rad, qd, np.zeros(12))
+            qd[am.q_slice[arm]] = _task_solve(J[arm], np.r_[v + _cross(w, r[arm]), w])
+        pin.forwardKinematics(model, data, q_rad, qd, np.zeros(am.nq))
         for arm in ARMS:
             ra = r[arm]
             bias = pin.getFrameClassicalAcceleration(model, data, am.palm_frame[arm], pin.LOCAL_WORLD_ALIGNED)
             wanted = np.r_[a + _cross(alpha, ra) + _cross(w, _cross(w, ra)), alpha]
-            qdd[am.q_slice[arm]] = np.linalg.solve(J[arm], wanted - bias.vector)
+            qdd[am.q_slice[arm]] = _task_solve(J[arm], wanted - bias.vector)
         tau = pin.rnea(model, data, q_rad, qd, qdd).copy()
         R = T_W_O.rotation
         for arm in ARMS:

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from capturecli.robot.model import DualArm
+from capturecli.robot.model import DualArm, JointLimitArrays
 from capturecli.spatial import Array
 
 if TYPE_CHECKING:
@@ -27,7 +27,7 @@ STALL_FRACTION = 0.99
 
 
 class IkResult(NamedTuple):
-    """q_rad: the full configuration (12,) with the solved arm's joints replaced; error: the norm of the
+    """q_rad: the full configuration (nq,) with the solved arm's joints replaced; error: the norm of the
     palm's pose error log6(T^-1 T_target) (m and rad mixed, 1e-9 means exact); converged: error <= tol."""
 
     q_rad: Array
@@ -41,7 +41,7 @@ def solve_palm_ik(
     arm: str,
     T_world_target: pin.SE3,
     q_seed_rad: Array,
-    limits: JointLimits,
+    limits: JointLimitArrays | JointLimits,
     *,
     tol: float = 1e-9,
     max_iterations: int = 200,
@@ -49,7 +49,8 @@ def solve_palm_ik(
     max_step_rad: float = 0.3,
     stall_iterations: int | None = None,
 ) -> IkResult:
-    """Move `arm`'s six joints (the other arm stays at q_seed) until its palm site is at T_world_target.
+    """Move `arm`'s joints (the other arm stays at q_seed) until its palm site is at T_world_target; `limits`: that
+    arm's (DualArm.arm_limits; only the positions are read).
 
     Newton steps dq = J^T (J J^T + damping I)^-1 e on the error e = log6(T^-1 T_target) in the palm frame
     (J: local-frame palm Jacobian), each step clipped to max_step_rad and projected into the joint limits. Gives

@@ -63,6 +63,8 @@ class DualArm:
     joint_names: dict[str, tuple[str, ...]]  # each arm's joints, base to palm (MuJoCo's and pinocchio's names)
     limits: JointLimitArrays  # over the whole q
     name: str = "dual_ur5"  # the robot: dual_ur5, or the robot file's `name`
+    self_collision_skip_joints: int = 1  # robot geoms at most this many joints apart are not checked (pairs.py)
+    source_file: str = ""  # a robot file's model file (MJCF or URDF); "" for the built-in dual UR5
 
     @property
     def nq(self) -> int:

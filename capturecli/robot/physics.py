@@ -70,6 +70,26 @@ def _drop_sensors(spec: mujoco.MjSpec, objtype: mujoco.mjtObj, names: set[str] |
             spec.delete(sensor)
 
 
+def _drop_locked_couplings(spec: mujoco.MjSpec, m: mujoco.MjModel, locked: dict[str, float]) -> None:
+    """Delete each joint equality (a URDF mimic joint, as MuJoCo imports it) whose joints are all locked at values
+    that satisfy it (q1 = c0 + c1 q2 + ... + c4 q2^4): it can no longer act (a gripper locked shut or open)."""
+    doomed = []
+    for e in range(m.neq):
+        if m.eq_type[e] != mujoco.mjtEq.mjEQ_JOINT:
+            continue
+        ids = [int(i) for i in (m.eq_obj1id[e], m.eq_obj2id[e])]
+        names = [m.joint(i).name if i >= 0 else None for i in ids]
+        if not all(n is None or n in locked for n in names) or names[0] is None:
+            continue
+        q1, q2 = locked[names[0]], (locked[names[1]] if names[1] is not None else 0.0)
+        c = m.eq_data[e][:5]
+        if abs(q1 - sum(float(c[k]) * q2**k for k in range(5))) < 1e-9:
+            doomed.append(e)
+    equalities = list(spec.equalities)
+    for e in doomed:
+        spec.delete(equalities[e])
+
+
 def _refuse_couplings(m: mujoco.MjModel, locked: dict[str, float]) -> None:
     """A locked joint must not be coupled to others (by a tendon or a joint equality): folding it away would
     change what the coupling does."""
@@ -119,7 +139,10 @@ def _fold(spec: mujoco.MjSpec, m: mujoco.MjModel, name: str, value: float) -> No
 
 def lock_joints(src: ModelText, spec: mujoco.MjSpec, locked: dict[str, float]) -> None:
     """Fold every locked joint into its body (values in rad, or m for a slide joint); the sensors of locked
-    joints go with them; a tendon or joint equality of a locked joint is refused."""
+    joints go with them; a joint equality between locked joints that their values satisfy goes too; any other
+    tendon or joint equality of a locked joint is refused."""
+    m = compile_spec(src, spec)
+    _drop_locked_couplings(spec, m, locked)
     m = compile_spec(src, spec)
     _refuse_couplings(m, locked)
     _drop_sensors(spec, mujoco.mjtObj.mjOBJ_JOINT, set(locked))

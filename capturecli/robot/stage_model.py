@@ -20,9 +20,11 @@ collision geometry come from one text; tests/robots/ checks it against the robot
 
 from __future__ import annotations
 
+import hashlib
 import os
 import xml.etree.ElementTree as ET
 from functools import lru_cache
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -44,12 +46,17 @@ def _collision_bits_and_names(spec: mujoco.MjSpec) -> None:
             g.contype, g.conaffinity = ROBOT_BIT, ROBOT_CONAFFINITY
 
 
-def _add_sensors(spec: mujoco.MjSpec, robot: Robot) -> None:
+def _add_sensors(spec: mujoco.MjSpec) -> None:
+    """The palm site and, unless the model has them (ur5_pair's file does), the wrist sensors."""
+    sensors = {s.name for s in spec.sensors}
     for arm in ARMS:
         face = spec.site(f"{arm}_palm_face")
         body = face.parent
         body.add_site(name=f"{arm}_palm", pos=face.pos, quat=face.quat, size=[0.005] * 3)
-        body.add_site(name=f"{arm}_ft", pos=[0.0, 0.0, 0.0], size=[0.01] * 3)
+        if spec.site(f"{arm}_ft") is None:
+            body.add_site(name=f"{arm}_ft", pos=[0.0, 0.0, 0.0], size=[0.01] * 3)
+        if {f"{arm}_ft_force", f"{arm}_ft_torque"} <= sensors:
+            continue
         spec.add_sensor(name=f"{arm}_ft_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE,
                         objname=f"{arm}_ft")
         spec.add_sensor(name=f"{arm}_ft_torque", type=mujoco.mjtSensor.mjSENS_TORQUE,
@@ -77,7 +84,7 @@ def stage_mjcf(robot: Robot) -> str:
     """MJCF text of a loaded robot file in the stage conventions (module docstring)."""
     spec = mujoco.MjSpec.from_string(robot.mjcf)
     _collision_bits_and_names(spec)
-    _add_sensors(spec, robot)
+    _add_sensors(spec)
     spec.compile()
     return _left_first(spec.to_xml(), robot.arms["left"].joints[0])
 
@@ -104,7 +111,28 @@ def _dual_arm(file: str, mtime_ns: int, size: int) -> DualArm:
         joint_names={a: tuple(robot.arms[a].joints) for a in ARMS},
         limits=limits,
         name=robot.name,
+        self_collision_skip_joints=robot.description.self_collision_skip_joints,
+        source_file=os.fspath(robot.source),
     )
+
+
+def robot_file_digest(name_or_file: str) -> str:
+    """sha256 (hex) of what a robot file builds from: the robot file's bytes and its model file's (not their paths,
+    so a moved installation keeps its digests; meshes are not read: a mesh edited in place goes unnoticed).
+    Cached while both files keep their size and modification time."""
+    robot = dual_arm_of_robot_file(name_or_file)  # a robot file that does not load is refused here (BadInput)
+    files = (robot_path(name_or_file).resolve(), Path(robot.source_file))
+    return _digest(tuple((os.fspath(f), f.stat().st_mtime_ns, f.stat().st_size) for f in files))
+
+
+@lru_cache(maxsize=32)
+def _digest(files: tuple[tuple[str, int, int], ...]) -> str:
+    h = hashlib.sha256()
+    for path, _, _ in files:
+        data = Path(path).read_bytes()
+        h.update(len(data).to_bytes(8, "little"))
+        h.update(data)
+    return h.hexdigest()
 
 
 def dual_arm_of_robot_file(name_or_file: str) -> DualArm:

@@ -2,7 +2,8 @@
 
 Each palm must reach its face of the object when the palms close (T, the end of pre-contact), while they ride
 it to the end of contact, and along the carried path to the goal. Reach here is a bound that cannot be wrong in
-one direction: the palm site is never farther from its shoulder-pan joint than the sum of the joint offsets
+one direction: the palm site is never farther from its shoulder (the arm's first joint, fixed on the base: a
+UR5's shoulder pan) than the sum of the joint offsets
 between them (`reach_bound_m`), so a palm target beyond it is out of reach whatever the IK. The bound is loose
 (UR5 pair: 1.29 m, where the farthest of 3,000 random postures is 0.98 m, tests/robot/test_workspace.py): a
 target inside it may still be unreachable, and plan-precontact's IK decides. At T, in contact and at the goal
@@ -50,24 +51,24 @@ class ReachShortfall(NamedTuple):
 
 
 def reach_bound_m(arms: DualArm, arm: str) -> float:
-    """An upper bound on how far the palm site can be from the arm's shoulder (the shoulder-pan joint, fixed
-    on the base): the sum of the joint offsets from there to the palm (m)."""
+    """An upper bound on how far the palm site can be from the arm's shoulder (its first joint, fixed on the
+    base): the sum of the joint offsets from there to the palm (m)."""
     m = arms.model
-    first = m.getJointId(f"{arm}_shoulder_pan")
+    first = m.getJointId(arms.joint_names[arm][0])
     last = m.frames[arms.palm_frame[arm]].parentJoint
     total = sum(float(np.linalg.norm(m.jointPlacements[j].translation)) for j in range(first + 1, last + 1))
     return total + float(np.linalg.norm(m.frames[arms.palm_frame[arm]].placement.translation))
 
 
 def shoulder_position_m(arms: DualArm, arm: str) -> Array:
-    """World position of the arm's shoulder-pan joint (3,), m (fixed on the base: any posture gives it)."""
+    """World position of the arm's shoulder, its first joint (3,), m (fixed on the base: any posture gives it)."""
     data = arms.new_data()
     pin.forwardKinematics(arms.model, data, pin.neutral(arms.model))
-    return data.oMi[arms.model.getJointId(f"{arm}_shoulder_pan")].translation.copy()
+    return data.oMi[arms.model.getJointId(arms.joint_names[arm][0])].translation.copy()
 
 
 def shoulder_distance_m(arms: DualArm, arm: str, p_world_m: Array) -> float:
-    """Distance of a world point from the arm's shoulder-pan joint (m)."""
+    """Distance of a world point from the arm's shoulder (its first joint), m."""
     return float(np.linalg.norm(np.asarray(p_world_m) - shoulder_position_m(arms, arm)))
 
 
@@ -120,5 +121,6 @@ def workspace_warning(s: Scenario, arms: DualArm) -> str:
              else "the carried trajectory is likely to leave the reach, and simulate-contact then refuses it")
     return (f"the capture does not fit the arms' workspace ({', '.join(phases)}): {short[0].describe()}"
             + ("" if worst == short[0] else f"; farthest: {worst.describe()}")
-            + f". {fails}; move the arm bases, the object's path or the goal, or shorten the contact phase "
-              "(optimise-postcontact alone does not need the arms).")
+            + f". {fails}; move {'the arm bases' if s.robot.is_dual_ur5 else 'the robot (its robot file)'}, the "
+              "object's path or the goal, or shorten the contact phase (optimise-postcontact alone does not need the "
+              "arms).")

@@ -12,6 +12,7 @@ import numpy as np
 from capturecli.scenario.budget import budget_problems
 from capturecli.scenario.models import face_outward_normal
 from capturecli.scenario.precontact_settings import precontact_work_problems
+from capturecli.scenario.robot_checks import robot_file_problems
 from capturecli.yamlio import FieldProblems
 
 if TYPE_CHECKING:
@@ -22,6 +23,7 @@ ON_PLATFORM_TOLERANCE_M = 2e-3
 
 def check_scenario(s: Scenario) -> None:
     problems: list[tuple[tuple[str | int, ...], str]] = []
+    problems += robot_file_problems(s)
     problems += _object_on_platform(s)
     problems += _unique_obstacle_names(s)
     problems += _timing(s)

@@ -105,7 +105,10 @@ class RobotConfig(Model):
                 if getattr(self, arm).base is not None:
                     raise ValueError(f"{arm}.base: the robot file {self.model!r} places its arms; a base is given "
                                      "only with model: dual_ur5 (move the robot in its file)")
-            given = [f for f in _DUAL_UR5_ONLY if f in self.model_fields_set]
+            # a field left at its default is no claim (a dumped and re-read scenario carries every default)
+            defaults = RobotConfig.model_fields
+            given = [f for f in _DUAL_UR5_ONLY if f in self.model_fields_set
+                     and getattr(self, f) != defaults[f].get_default(call_default_factory=True)]
             if given:
                 raise ValueError(f"{', '.join(given)}: only model: dual_ur5 reads these; the robot file "
                                  f"{self.model!r} gives its own limits and palms")
@@ -128,6 +131,11 @@ class RobotConfig(Model):
 
     def arm(self, name: ArmName) -> ArmConfig:
         return self.left if name == "left" else self.right
+
+    @property
+    def q_init_rad(self) -> np.ndarray:
+        """Both arms' joint angles at t = 0, [left, right] (rad): the robot's q order."""
+        return np.r_[self.left.q_init_rad, self.right.q_init_rad]
 
     @property
     def slave(self) -> ArmName:

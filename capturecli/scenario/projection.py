@@ -14,11 +14,17 @@ PRESENTATION = ("name", "description")  # read by no computation
 
 
 def projection(s: Scenario, reads: Sequence[str]) -> dict[str, Any]:
-    """The fields `reads` names (`section` or `section.field`; `*`: all but PRESENTATION) as plain data."""
+    """The fields `reads` names (`section` or `section.field`; `*`: all but PRESENTATION) as plain data. A
+    scenario whose robot is a robot file also names the file's content (`robot_file_sha256`) when the robot is
+    read: a stage's result no longer holds once the robot file or its model file changes."""
     data = s.model_dump(mode="json")
-    if "*" in reads:
-        return {k: v for k, v in data.items() if k not in PRESENTATION}
     out: dict[str, Any] = {}
+    if not s.robot.is_dual_ur5 and ("*" in reads or any(p.partition(".")[0] == "robot" for p in reads)):
+        from capturecli.robot.stage_model import robot_file_digest
+
+        out["robot_file_sha256"] = robot_file_digest(s.robot.model)
+    if "*" in reads:
+        return out | {k: v for k, v in data.items() if k not in PRESENTATION}
     for path in reads:
         section, _, name = path.partition(".")
         if name:

@@ -29,7 +29,8 @@ def precontact_posture(s: Scenario) -> Array:
     p, R = (a[0] for a in object_pose_riding(s, s.phases.precontact_end_s))
     q = ELBOW_UP_SEED.copy()
     for arm in ("left", "right"):
-        r = solve_palm_ik(arms, arm, palm_in_world(s, arm, pin.SE3(R, p), s.contact.standoff_m), q, s.robot.limits)
+        r = solve_palm_ik(arms, arm, palm_in_world(s, arm, pin.SE3(R, p), s.contact.standoff_m), q,
+                          arms.arm_limits(arm))
         assert r.converged, f"IK to the pre-contact posture failed for the {arm} arm"
         q = r.q_rad
     return q
@@ -40,7 +41,7 @@ def joint_plan(s: Scenario, q_end: Array, *, hold_from_s: float | None = None) -
     blend in joint space; hold_from_s: already at q_end from then on, for tests that start late)."""
     T, dt = s.phases.precontact_end_s, s.controller.period_s
     t = np.arange(int(round(T / dt)) + 1) * dt
-    q0 = np.r_[s.robot.left.q_init_rad, s.robot.right.q_init_rad]
+    q0 = s.robot.q_init_rad
     t_start = 0.0 if hold_from_s is None else 0.0
     t_stop = T if hold_from_s is None else hold_from_s
     b = quintic_blend((t - t_start) / (t_stop - t_start))

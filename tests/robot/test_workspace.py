@@ -15,7 +15,7 @@ from tests.helpers import SCENARIOS, run_cli, with_sections
 
 PIPELINE_SCENARIOS = ["paper_va_5kg", "paper_fig7_10kg_004", "paper_fig7_10kg_010", "obstacles_crossing",
                       "obstacles_gate", "turning_platform", "robust_va_5kg", "robust_fig7_10kg_010",
-                      "fast_fig7_12kg_040", "zero_g_free_20kg_030"]
+                      "fast_fig7_12kg_040", "zero_g_free_20kg_030", "valkyrie_va_5kg", "valkyrie_obstacles"]
 
 
 def test_reach_bound_holds(default_scenario) -> None:
