@@ -86,7 +86,8 @@ def _solvable(case: Case, seeds: int, timeout_s: float, stage: bool) -> tuple[li
     m = {f: (_median(ours, f), _median(base, f)) for f in ("planning_s", "planning_cpu_s", "checks")}
     (po, pb), (co_cpu, cb_cpu), (co, cb) = m["planning_s"], m["planning_cpu_s"], m["checks"]
     path, path_cpu, path_checks = _median(ours, "path_s"), _median(ours, "path_cpu_s"), _median(ours, "path_checks")
-    print(f"| {case.name} | {load_dual_arm(case.build().robot).name} | {n_o}/{seeds} | {n_b}/{seeds} | {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} "
+    robot = load_dual_arm(case.build().robot).name
+    print(f"| {case.name} | {robot} | {n_o}/{seeds} | {n_b}/{seeds} | {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} "
           f"({co_cpu / cb_cpu:.2f}) | {co:.0f} | {cb:.0f} | {co / cb:.2f} | {path * 1e3:.1f} | {path / pb:.2f} "
           f"({path_cpu / cb_cpu:.2f}) | {path_checks / cb:.2f} | "
           + (f"{statistics.median(wall):.2f} s |" if wall else "- |"), flush=True)
@@ -97,8 +98,8 @@ def _pooled(ours: list[Run], base: list[Run], ratios: list[float]) -> None:
     """Every seed of every solvable case together: medians and their ratio, and the median per-case ratio."""
     (po, pb), (co, cb) = ((_median(ours, f), _median(base, f)) for f in ("planning_s", "checks"))
     (qo, qb) = (_median(ours, "planning_cpu_s"), _median(base, "planning_cpu_s"))
-    print(f"| all cases pooled | | {sum(r.solved for r in ours)}/{len(ours)} | {sum(r.solved for r in base)}/{len(base)} "
-          f"| {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} ({qo / qb:.2f}) | {co:.0f} | {cb:.0f} | {co / cb:.2f} | "
+    print(f"| all cases pooled | | {sum(r.solved for r in ours)}/{len(ours)} | "
+          f"{sum(r.solved for r in base)}/{len(base)} | {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} ({qo / qb:.2f}) | {co:.0f} | {cb:.0f} | {co / cb:.2f} | "
           f"median of the per-case planning ratios {statistics.median(ratios):.2f} | | | |", flush=True)
 
 
@@ -113,7 +114,8 @@ def _impossible(case: Case, timeout_s: float) -> None:
                    else f"INFEASIBLE: {e.message[:80]}")
     except StageFailed as e:
         verdict = f"FAILED (expected: impossible): {e.message[:80]}"
-    print(f"| {case.name} | {load_dual_arm(s.robot).name} | {verdict} in {time.perf_counter() - t0:.2f} s (whole stage) |", flush=True)
+    print(f"| {case.name} | {load_dual_arm(s.robot).name} | {verdict} in {time.perf_counter() - t0:.2f} s "
+          "(whole stage) |", flush=True)
 
 
 def main() -> None:
@@ -126,8 +128,8 @@ def main() -> None:
     cases = [c for c in CASES if not args.case or c.name in args.case]
     print(f"cpus {os.cpu_count()}, load average at start {os.getloadavg()[0]:.2f}; baseline step "
           f"{STEP_RAD:g} rad; medians over solved seeds; times in ms\n")
-    print("| case | robot | capture solved | baseline solved | capture planning (ms) | baseline planning (ms) | ratio (CPU) | "
-          "capture checks | baseline checks | ratio | capture path (ms) | path / baseline planning (CPU) | "
+    print("| case | robot | capture solved | baseline solved | capture planning (ms) | baseline planning (ms) | "
+          "ratio (CPU) | capture checks | baseline checks | ratio | capture path (ms) | path / baseline planning (CPU) | "
           "path checks / baseline | whole stage |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     all_ours, all_base, ratios = [], [], []

@@ -73,6 +73,7 @@ def test_each_shipped_robot_runs_every_stage(case: str, tmp_path: Path) -> None:
 def test_a_users_robot_from_an_installed_package_runs_the_whole_pipeline(tmp_path: Path) -> None:
     urdf = _erd_robots() / "tiago_pro_description/robots/tiago_pro.urdf"
     arm = {side: [j.format(side=side) for j in TIAGO_ARM] for side in ("left", "right")}
+    face = "{position_m: [0, 0, 0.2]}"  # 0.2 m out along the flange's axis: beyond the gripper's fingers
     (tmp_path / "tiago_pro.yaml").write_text(f"""\
 name: tiago_pro
 description: PAL Robotics' TIAGo Pro (example-robot-data, Apache-2.0); base, torso, head and grippers locked.
@@ -80,12 +81,12 @@ source: {{file: {urdf}}}
 arms:
   left:
     joints: {arm["left"]}
-    palm: {{frame: arm_left_tool_link, plate: {{radius_m: 0.05, thickness_m: 0.01, face: {{position_m: [0, 0, 0.2]}}}}}}
+    palm: {{frame: arm_left_tool_link, plate: {{radius_m: 0.05, thickness_m: 0.01, face: {face}}}}}
     limits: {{acceleration_rad_s2: [4, 4, 4, 4, 6, 6, 6]}}
     servo: {{kp: [1720, 1720, 1040, 1040, 1040, 1040, 1040]}}
   right:
     joints: {arm["right"]}
-    palm: {{frame: arm_right_tool_link, plate: {{radius_m: 0.05, thickness_m: 0.01, face: {{position_m: [0, 0, 0.2]}}}}}}
+    palm: {{frame: arm_right_tool_link, plate: {{radius_m: 0.05, thickness_m: 0.01, face: {face}}}}}
     limits: {{acceleration_rad_s2: [4, 4, 4, 4, 6, 6, 6]}}
     servo: {{kp: [1720, 1720, 1040, 1040, 1040, 1040, 1040]}}
 locked: {{torso_lift_joint: 0.2}}
