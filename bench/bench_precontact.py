@@ -99,7 +99,8 @@ def _pooled(ours: list[Run], base: list[Run], ratios: list[float]) -> None:
     (po, pb), (co, cb) = ((_median(ours, f), _median(base, f)) for f in ("planning_s", "checks"))
     (qo, qb) = (_median(ours, "planning_cpu_s"), _median(base, "planning_cpu_s"))
     print(f"| all cases pooled | | {sum(r.solved for r in ours)}/{len(ours)} | "
-          f"{sum(r.solved for r in base)}/{len(base)} | {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} ({qo / qb:.2f}) | {co:.0f} | {cb:.0f} | {co / cb:.2f} | "
+          f"{sum(r.solved for r in base)}/{len(base)} "
+          f"| {po * 1e3:.1f} | {pb * 1e3:.1f} | {po / pb:.2f} ({qo / qb:.2f}) | {co:.0f} | {cb:.0f} | {co / cb:.2f} | "
           f"median of the per-case planning ratios {statistics.median(ratios):.2f} | | | |", flush=True)
 
 
@@ -129,8 +130,8 @@ def main() -> None:
     print(f"cpus {os.cpu_count()}, load average at start {os.getloadavg()[0]:.2f}; baseline step "
           f"{STEP_RAD:g} rad; medians over solved seeds; times in ms\n")
     print("| case | robot | capture solved | baseline solved | capture planning (ms) | baseline planning (ms) | "
-          "ratio (CPU) | capture checks | baseline checks | ratio | capture path (ms) | path / baseline planning (CPU) | "
-          "path checks / baseline | whole stage |")
+          "ratio (CPU) | capture checks | baseline checks | ratio | capture path (ms) | "
+          "path / baseline planning (CPU) | path checks / baseline | whole stage |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     all_ours, all_base, ratios = [], [], []
     for case in cases:
