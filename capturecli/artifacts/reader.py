@@ -326,6 +326,11 @@ def open_artifact(
             f"version {known.version}; re-run `{known.produced_by}` to regenerate it."
         )
     if scenario is not None and not _made_from(cap, known, scenario):
+        same_text = cap.get("scenario_hash") == scenario_hash(scenario)
+        if same_text and not scenario.robot.is_dual_ur5:  # the scenario is the same: its robot file is not
+            raise BadInput(
+                f"{p}: made from scenario {scenario.name!r} with another version of its robot file "
+                f"{scenario.robot.model} (the robot file or its model file has changed since); re-run the stage.")
         raise BadInput(
             f"{p}: made from scenario {cap.get('scenario_name')!r} (hash {cap.get('scenario_hash', '?')[:12]}), "
             f"which differs from the given scenario {scenario.name!r} (hash {scenario_hash(scenario)[:12]}) in "

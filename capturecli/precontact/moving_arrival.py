@@ -37,6 +37,7 @@ from capturecli.robot.grasp import palm_in_object
 from capturecli.robot.ik import solve_palm_ik
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import DualArm, palm_jacobian, palm_placement
+from capturecli.robot.redundancy import least_norm_joint_rates
 from capturecli.scenario.env import object_twist_riding
 from capturecli.spatial import Array
 
@@ -76,7 +77,7 @@ def arrival_joint_velocity(arms: DualArm, q_rad: Array, palm_twist: dict[str, Ar
             raise StageFailed(f"the {arm} arm's pre-contact posture is singular (smallest singular value of its palm "
                               f"Jacobian {sigma:.2g}): it cannot move its palm with the object; use "
                               "precontact.arrival.mode: rest or another posture")
-        qd[arms.q_slice[arm]] = np.linalg.solve(J, palm_twist[arm])
+        qd[arms.q_slice[arm]] = least_norm_joint_rates(J, palm_twist[arm])
     return qd
 
 

@@ -50,7 +50,7 @@ from capturecli.precontact.timing import (
     Trajectory,
 )
 from capturecli.robot.mjcf import ARMS
-from capturecli.robot.model import DualArm, load_dual_arm, palm_placement
+from capturecli.robot.model import DualArm, limits_field, load_dual_arm, palm_placement
 from capturecli.robot.scene_conflicts import refuse_obstacle_hits
 from capturecli.scenario.env import control_times
 from capturecli.scenario.motion import Poses
@@ -140,7 +140,7 @@ def _impossible(s: Scenario, proof: ArrivalBlocked, v_max: Array, a_max: Array, 
         f"{_limits_text(v_max, a_max)} (each joint at most {proof.box_rad.min():.3g}-{proof.box_rad.max():.3g} rad "
         f"away; proven over {proof.boxes} boxes of configurations). No planner and no --timeout can change "
         "this: free the pre-contact posture earlier, or allow larger joint accelerations "
-        "(robot.limits.acceleration_max_rad_s2, precontact.speed_scale)."
+        f"({limits_field(s.robot)}, precontact.speed_scale)."
     )
 
 
@@ -153,7 +153,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
     cfg, lim = s.precontact, edges.checker.arms.limits
     T = s.phases.precontact_end_s if t_goal_s is None else t_goal_s
     v_max, a_max = edges.v_max, edges.a_max
-    _refuse_out_of_time(q0, q_T, T, v_max, a_max, t_goal_s is not None)
+    _refuse_out_of_time(s, edges.checker.arms, q0, q_T, T, v_max, a_max, t_goal_s is not None)
     edges.deadline = deadline.at
     t0, cpu0, checks0 = time.perf_counter(), time.process_time(), edges.checker.checks
     trajectory, raw_waypoints, stats, attempts, path, doing = None, 0, None, 0, None, "planning"
@@ -191,7 +191,7 @@ def plan_path(s: Scenario, edges: EdgeChecker, q0: Array, q_T: Array, deadline: 
         raise StageFailed(
             f"none of {attempts} planned paths could be timed within the joint acceleration limits (a segment "
             "that neither a shortcut nor a retiming could fix); try another scenario seed or higher "
-            "robot.limits.acceleration_max_rad_s2."
+            f"acceleration limits ({limits_field(s.robot)})."
         )
     return PathPlan(trajectory, raw_waypoints, stats, attempts, time.perf_counter() - t0,
                     edges.checker.checks - checks0, time.process_time() - cpu0)
@@ -258,7 +258,8 @@ def _refuse_blocked(s: Scenario, checker: SceneChecker, edges: EdgeChecker, q_go
         raise _impossible(s, proof, edges.v_max, edges.a_max, t_goal_s)
 
 
-def _out_of_time(q0: Array, q_T: Array, T_s: float, v_max: Array, a_max: Array, goal: str) -> str | None:
+def _out_of_time(arms: DualArm, q0: Array, q_T: Array, T_s: float, v_max: Array, a_max: Array, goal: str
+                 ) -> str | None:
     """Why no motion can take the joints from q0 to q_T from rest to rest in T_s s within their limits
     (arrival.rest_to_rest_reach_rad), whatever the path; None if every joint can."""
     need = np.abs(np.asarray(q_T) - q0)
@@ -266,21 +267,22 @@ def _out_of_time(q0: Array, q_T: Array, T_s: float, v_max: Array, a_max: Array, 
     j = int(np.argmax(need - can))
     if need[j] - can[j] <= 1e-9:
         return None
-    return (f"joint {j % 6 + 1} of the {ARMS[j // 6]} arm must move {need[j]:.3g} rad from its start to {goal} "
+    return (f"{arms.joint_label(j)} must move {need[j]:.3g} rad from its start to {goal} "
             f"between t = 0 and {T_s:.3g} s, but from rest to rest it can move at most {can[j]:.3g} rad in that "
             f"time (speed {v_max[j]:.3g} rad/s, acceleration {a_max[j]:.3g} rad/s^2)")
 
 
-def _refuse_out_of_time(q0: Array, q_T: Array, T_s: float, v_max: Array, a_max: Array, ride_start: bool) -> None:
+def _refuse_out_of_time(s: Scenario, arms: DualArm, q0: Array, q_T: Array, T_s: float, v_max: Array, a_max: Array,
+                        ride_start: bool) -> None:
     """Infeasible when `_out_of_time` has a reason: no planner or timeout can help."""
     goal = "the moving arrival's ride start" if ride_start else "the pre-contact posture"
-    reason = _out_of_time(q0, q_T, T_s, v_max, a_max, goal)
+    reason = _out_of_time(arms, q0, q_T, T_s, v_max, a_max, goal)
     if reason is None:
         return
     more = " (a later ride start: a shorter precontact.arrival.ride_s)" if ride_start else ""
     raise Infeasible(f"impossible within the joint limits: {reason}. No planner and no --timeout can change this: "
-                     f"allow more time (phases.precontact_end_s{more}) or larger joint limits (robot.limits, "
-                     "precontact.speed_scale).")
+                     f"allow more time (phases.precontact_end_s{more}) or larger joint limits "
+                     f"({limits_field(s.robot)}, precontact.speed_scale).")
 
 
 def _arrival_problem(edges: EdgeChecker, checker: SceneChecker, segment: ArrivalSegment) -> str | None:
@@ -290,7 +292,7 @@ def _arrival_problem(edges: EdgeChecker, checker: SceneChecker, segment: Arrival
     if usage > 1.0:
         qd, qdd = segment.peak_rates()
         j = int(np.argmax(np.maximum(qd / edges.v_max, qdd / edges.a_max)))
-        return (f"needs {usage:.2f} times the joint limits (joint {j % 6 + 1} of the {ARMS[j // 6]} arm peaks at "
+        return (f"needs {usage:.2f} times the joint limits ({checker.arms.joint_label(j)} peaks at "
                 f"{qd[j]:.3g} rad/s, limit {edges.v_max[j]:.3g}, and {qdd[j]:.3g} rad/s^2, limit {edges.a_max[j]:.3g})")
     if edges.arrival_valid(segment):
         return None
@@ -326,7 +328,8 @@ def _plan_moving(s: Scenario, arms: DualArm, edges: EdgeChecker, checker: SceneC
             tried.append(f"{label}: the ride {problem}")
             continue
         seg = arrival.segment
-        late = _out_of_time(q0, seg.q_a_rad, seg.t_a_s, edges.v_max, edges.a_max, "the moving arrival's ride start")
+        late = _out_of_time(arms, q0, seg.q_a_rad, seg.t_a_s, edges.v_max, edges.a_max,
+                            "the moving arrival's ride start")
         if late is not None:
             tried.append(f"{label}: {late}")
             proven += 1

@@ -108,8 +108,9 @@ def _unreachable(s: Scenario, arm: str, target: pin.SE3, dist: float, reach: flo
                f"IK solution within the joint limits reaches it{closest}")
     return StageFailed(
         f"the {arm} arm cannot reach its pre-contact posture at T = {T:g} s: {why}. The object will then be at "
-        f"{np.round(object_placement_at(s, T).translation, 3).tolist()} m; move the arm bases, the object's "
-        "start or the phase timing so that the palms can reach it."
+        f"{np.round(object_placement_at(s, T).translation, 3).tolist()} m; move "
+        f"{'the arm bases' if s.robot.is_dual_ur5 else 'the robot (its robot file)'}, the object's start or the "
+        "phase timing so that the palms can reach it."
     )
 
 

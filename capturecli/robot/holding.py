@@ -23,6 +23,7 @@ import pinocchio as pin
 
 from capturecli.robot.mjcf import ARMS
 from capturecli.robot.model import DualArm
+from capturecli.robot.redundancy import least_norm_joint_rates
 from capturecli.spatial import Array, euler_rate_matrix, euler_rate_matrix_dot
 
 if TYPE_CHECKING:
@@ -51,14 +52,6 @@ def box_motion(traj: ObjectTrajectory, rows: Array) -> BoxMotion:
     w = np.einsum("nij,nj->ni", E, rd)
     alpha = np.einsum("nij,nj->ni", E, rdd) + np.einsum("nij,nj->ni", Ed, rd)
     return BoxMotion(traj.xdot[rows, :3], w, traj.xddot[rows, :3], alpha)
-
-
-def _task_solve(J: Array, b: Array) -> Array:
-    """The joint rates that give a palm the 6-D rate b: J^-1 b for a 6-joint arm, the least-norm J^T (J J^T)^-1 b
-    for a redundant one (its null-space motion left out)."""
-    if J.shape[0] == J.shape[1]:
-        return np.linalg.solve(J, b)
-    return J.T @ np.linalg.solve(J @ J.T, b)
 
 
 class JointMotion(NamedTuple):
@@ -92,13 +85,13 @@ class ArmDynamics:
         J = {arm: pin.getFrameJacobian(model, data, am.palm_frame[arm], pin.LOCAL_WORLD_ALIGNED)[:, am.q_slice[arm]]
              for arm in ARMS}
         for arm in ARMS:
-            qd[am.q_slice[arm]] = _task_solve(J[arm], np.r_[v + _cross(w, r[arm]), w])
+            qd[am.q_slice[arm]] = least_norm_joint_rates(J[arm], np.r_[v + _cross(w, r[arm]), w])
         pin.forwardKinematics(model, data, q_rad, qd, np.zeros(am.nq))
         for arm in ARMS:
             ra = r[arm]
             bias = pin.getFrameClassicalAcceleration(model, data, am.palm_frame[arm], pin.LOCAL_WORLD_ALIGNED)
             wanted = np.r_[a + _cross(alpha, ra) + _cross(w, _cross(w, ra)), alpha]
-            qdd[am.q_slice[arm]] = _task_solve(J[arm], wanted - bias.vector)
+            qdd[am.q_slice[arm]] = least_norm_joint_rates(J[arm], wanted - bias.vector)
         tau = pin.rnea(model, data, q_rad, qd, qdd).copy()
         R = T_W_O.rotation
         for arm in ARMS:

@@ -65,6 +65,7 @@ class DualArm:
     name: str = "dual_ur5"  # the robot: dual_ur5, or the robot file's `name`
     self_collision_skip_joints: int = 1  # robot geoms at most this many joints apart are not checked (pairs.py)
     source_file: str = ""  # a robot file's model file (MJCF or URDF); "" for the built-in dual UR5
+    input_files: tuple[str, ...] = ()  # every file a robot file's robot is built from (itself, model, meshes)
 
     @property
     def nq(self) -> int:
@@ -77,6 +78,13 @@ class DualArm:
 
     def arm_limits(self, arm: str) -> JointLimitArrays:
         return self.limits.of(self.q_slice[arm])
+
+    def joint_label(self, j: int) -> str:
+        """q's joint j in words: 'joint 2 of the right arm (rightShoulderRoll)'."""
+        arm = next(a for a, sl in self.q_slice.items() if sl.start <= j < sl.stop)
+        i = j - self.q_slice[arm].start
+        return f"joint {i + 1} of the {arm} arm ({self.joint_names[arm][i]})"
+
 
     def new_data(self) -> pin.Data:
         return self.model.createData()
@@ -94,6 +102,11 @@ class DualArm:
     @cached_property
     def _scratch_local(self) -> threading.local:
         return threading.local()
+
+
+def limits_field(robot: RobotConfig) -> str:
+    """Where a scenario's joint limits are set: its `robot.limits`, or its robot file's `arms.*.limits`."""
+    return "robot.limits" if robot.is_dual_ur5 else f"arms.*.limits in robot file {robot.model}"
 
 
 def arm_joint_names(arm: str) -> list[str]:

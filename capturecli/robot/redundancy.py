@@ -20,6 +20,14 @@ from capturecli.robot.model import DualArm, palm_jacobian
 from capturecli.spatial import Array
 
 
+def least_norm_joint_rates(J: Array, rate: Array) -> Array:
+    """The joint rates that give a palm the 6-D rate `rate` through its Jacobian J (6 x n): J^-1 rate for a 6-joint
+    arm, the least-norm J^T (J J^T)^-1 rate for a redundant one (its self-motion left out)."""
+    if J.shape[0] == J.shape[1]:
+        return np.linalg.solve(J, rate)
+    return J.T @ np.linalg.solve(J @ J.T, rate)
+
+
 def limit_avoiding_self_motion(arm_model: DualArm, q_rad: Array, dt_s: float, only: str | None = None) -> Array:
     """q (nq,) after dt_s (s) of each redundant arm's (or arm `only`'s) joint-limit avoidance in the null space of
     its palm Jacobian (the palms do not move, to first order); arms of 6 joints are left as they are."""

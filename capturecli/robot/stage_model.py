@@ -29,6 +29,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from capturecli.fileio import note_input
 from capturecli.robot.loader import Robot, load_robot, robot_path
 from capturecli.robot.mjcf import ARMS, ENV_BIT, OBJECT_BIT, ROBOT_BIT
 from capturecli.robot.model import DualArm, JointLimitArrays, _load_mjcf
@@ -113,7 +114,13 @@ def _dual_arm(file: str, mtime_ns: int, size: int) -> DualArm:
         name=robot.name,
         self_collision_skip_joints=robot.description.self_collision_skip_joints,
         source_file=os.fspath(robot.source),
+        input_files=(os.fspath(robot.file), os.fspath(robot.source), *_files_named(xml)),
     )
+
+
+def _files_named(xml: str) -> list[str]:
+    """The files (meshes, textures, height fields) an MJCF text names, as it names them (absolute here)."""
+    return sorted({e.get("file", "") for e in ET.fromstring(xml).iter() if e.get("file")})
 
 
 def robot_file_digest(name_or_file: str) -> str:
@@ -144,4 +151,7 @@ def dual_arm_of_robot_file(name_or_file: str) -> DualArm:
         key = (os.fspath(path.resolve()), st.st_mtime_ns, st.st_size)
     except OSError:
         return _dual_arm.__wrapped__(os.fspath(path), 0, 0)  # load_robot says what is wrong with it
-    return _dual_arm(*key)
+    arms = _dual_arm(*key)
+    for f in arms.input_files:  # inputs of the command: no output may overwrite them (fileio.py)
+        note_input(f)
+    return arms

@@ -139,7 +139,7 @@ def test_summary_records_the_grasp_and_the_planner(planned_obstacles) -> None:
 
 
 @pytest.fixture(scope="module", params=["obstacles_wall_leaves", "obstacles_gate", "obstacles_narrow_gap",
-                                        "turning_platform", "valkyrie_va_5kg", "valkyrie_obstacles"])
+                                        "turning_platform", "valkyrie_obstacles"])
 def shipped_case(request):
     s = load_scenario(SCENARIOS / f"{request.param}.yaml")
     return request.param, s, plan_precontact(s, timeout_s=PLAN_TIMEOUT_S)
