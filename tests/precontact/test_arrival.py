@@ -59,7 +59,8 @@ def test_a_posture_out_of_time_is_refused_at_once_naming_the_joint() -> None:
     with pytest.raises(Infeasible) as e:
         plan_precontact(short, timeout_s=30.0)
     msg = e.value.message
-    assert msg.startswith("impossible within the joint limits: joint ") and "arm must move" in msg
+    assert msg.startswith("impossible within the joint limits: joint ") and " must move " in msg
+    assert "of the right arm (right_wrist_2)" in msg  # the joint, by its place and name
     assert "No planner and no --timeout can change this" in msg and "phases.precontact_end_s" in msg
 
 
