@@ -3,6 +3,7 @@ stepping of the same model with the same (logged) servo commands, measured in th
 
 Targets (issue 5): >= 20x faster than real time; the controller adds <= half of the bare physics time.
 
+--scenario picks the capture (and with it the robot: scenarios/valkyrie_va_5kg.yaml for Valkyrie's 7 + 7 joints).
 Inputs: --pre / --post artifacts if given; else the real pipeline is run first (`capture plan-precontact`
 and `capture optimise-postcontact` into a temporary directory); if that fails, a plan and a lift trajectory
 built directly (tests/contact/inputs.py).
@@ -25,6 +26,7 @@ sys.path.insert(0, str(ROOT))
 from capturecli.artifacts.postcontact_trajectory import read_postcontact_trajectory  # noqa: E402
 from capturecli.artifacts.precontact_plan import read_precontact_plan  # noqa: E402
 from capturecli.contact.simulate import replay_physics, simulate_capture  # noqa: E402
+from capturecli.robot.model import load_dual_arm  # noqa: E402
 from capturecli.scenario import load_scenario  # noqa: E402
 
 
@@ -71,8 +73,9 @@ def main() -> None:
     load1 = os.getloadavg()
     med = {k: statistics.median(v) for k, v in rows.items()}
     bare = med["bare physics"]
-    print(f"capture simulate-contact benchmark: {s.name}, {sim_s:g} s simulated, {steps:.0f} physics steps, "
-          f"{calls:.0f} controller steps; {source}")
+    robot = load_dual_arm(s.robot)
+    print(f"capture simulate-contact benchmark: {s.name}, robot {robot.name} ({robot.nq} joints), {sim_s:g} s "
+          f"simulated, {steps:.0f} physics steps, {calls:.0f} controller steps; {source}")
     print(f"median of {args.repeats} runs; load average {load0[0]:.2f} before, {load1[0]:.2f} after "
           f"(2 cores shared with other work)")
     print(f"{'':<34}{'median s':>10}{'x real time':>13}{'/ bare physics':>16}")

@@ -275,6 +275,8 @@ def inspect(
     data = {"file": file, "kind": a.kind, "schema_version": a.schema_version, "tool_version": a.tool_version,
             "command": a.command, "scenario": a.scenario_name, "scenario_hash": a.scenario_hash, "seed": a.seed,
             "time_range_s": [a.start_s, a.end_s], "params": a.params,
+            "robot": (None if a.joints is None else {"name": a.joints.robot, "joints": {
+                arm: list(names) for arm, names in a.joints.names.items()}}),
             "channels": {c.topic: {"schema": c.schema, "messages": c.message_count} for c in a.channels.values()},
             "summary": a.summary}
     if json_out:
@@ -284,6 +286,9 @@ def inspect(
     t.add_row("kind", f"{a.kind} (schema version {a.schema_version})")
     t.add_row("made by", f"capture {a.tool_version}: {a.command}")
     t.add_row("scenario", f"{a.scenario_name} (hash {a.scenario_hash[:16]}), seed {a.seed}")
+    if a.joints is not None:  # a robot file's robot (the dual UR5's artifacts carry no record)
+        t.add_row("robot", f"{a.joints.robot}, " + " + ".join(f"{len(n)} {arm} joints ({n[0]} .. {n[-1]})"
+                                                            for arm, n in a.joints.names.items()))
     t.add_row("time range", f"{a.start_s:.3f} .. {a.end_s:.3f} s")
     if a.params:
         t.add_row("parameters", json.dumps(a.params, sort_keys=True))

@@ -60,7 +60,11 @@ if TYPE_CHECKING:
     from capturecli.scenario.models import Scenario
 
 StepCallback = Callable[[str], None]
-MAX_ATTEMPTS = 5
+# Planned paths tried before giving up on timing one within the acceleration limits (each from a derived seed).
+# 5 left 3 of 20 seeds of valkyrie_obstacles unplanned (its wrists' 1 rad/s and a 6 s window between a drone and a
+# hook: a raw path's segment too short for the time law); with 12 all 20 plan (bench_precontact.py). An attempt
+# that fails does so in about 0.05 s, and the stage's timeout bounds them all.
+MAX_ATTEMPTS = 12
 ATTEMPT_SEED_STRIDE = 7919  # a prime: attempt k plans with seed + k * stride
 
 

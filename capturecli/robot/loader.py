@@ -88,6 +88,10 @@ def robot_path(name_or_file: str | Path) -> Path:
     if p.is_file():
         return p
     names = ", ".join(sorted(f.stem for f in data_dir("robots").glob("*.yaml")))
+    if p.name == "dual_ur5":
+        raise BadInput("dual_ur5: the built-in dual UR5 that scenarios default to (robot.model: dual_ur5) is built "
+                       "from the scenario's robot section, not a robot file; its robot file twin is ur5_pair "
+                       f"(shipped: {names}).")
     raise BadInput(f"{p}: no such file, and no shipped robot of that name (shipped: {names}).")
 
 

@@ -44,7 +44,8 @@ def test_an_edited_robot_file_makes_its_artifacts_stale(tmp_path: Path) -> None:
     assert run_cli("optimise-postcontact", str(scenario), "-o", str(post)).returncode == 0
     robot = tmp_path / "valkyrie.yaml"
     robot.write_text(robot.read_text().replace("acceleration_rad_s2: [4.0,", "acceleration_rad_s2: [3.5,", 1))
-    assert run_cli("inspect", str(pre)).returncode == 0  # the artifact itself is sound
+    r = run_cli("inspect", str(pre))
+    assert r.returncode == 0 and "leftShoulderPitch .. leftWristPitch" in r.stdout  # sound, and says its robot
     r = run_cli("simulate-contact", str(scenario), "--pre", str(pre), "--post", str(post), "-o", str(tmp_path / "s"))
     assert r.returncode == 2 and "another version of its robot file" in r.stderr, r.stderr
     assert not (tmp_path / "s").exists()

@@ -4,8 +4,8 @@
 name: valkyrie_obstacles
 description: >
   valkyrie_va_5kg with moving obstacles in the arms' way: a hovering drone where the left palm's straight path
-  passes, leaving at 2.2-3 s, and a crane hook coming down through the right palm's path (at its height at
-  about 3 s).
+  passes, leaving at 3.5-4.5 s, and a crane hook coming down through the right palm's path (at its height at
+  about 5 s); the platform starts at 2 s, so the arms have 6 s to go around them.
 seed: 0
 robot:
   model: valkyrie
@@ -22,10 +22,12 @@ object:
   friction: {mu: 0.75, mu_torsion_m: 0.02}
 platform:
   size_m: [0.2, 0.4, 0.3]
-  motion:
-    type: constant_velocity
-    pose: {position_m: [0.24, 0.0, 0.85]}
-    velocity_m_s: [0.04, 0.0, 0.0]
+  motion:  # at rest until 2 s, then away from the robot at 0.04 m/s: 2 s more for the arms to go around
+    type: waypoints
+    waypoints:
+      - {t_s: 0.0, position_m: [0.24, 0.0, 0.85]}
+      - {t_s: 2.0, position_m: [0.24, 0.0, 0.85]}
+      - {t_s: 14.0, position_m: [0.72, 0.0, 0.85]}
 obstacles:
   # A drone hovering where the left palm's straight-line path passes at t ~ 1.6 s, then flying off up and out.
   - name: drone
@@ -34,16 +36,16 @@ obstacles:
       type: waypoints
       waypoints:
         - {t_s: 0.0, position_m: [0.38, 0.52, 1.14]}
-        - {t_s: 2.2, position_m: [0.38, 0.52, 1.14]}
-        - {t_s: 3.0, position_m: [0.6, 0.9, 1.6]}
+        - {t_s: 3.5, position_m: [0.38, 0.52, 1.14]}
+        - {t_s: 4.5, position_m: [0.6, 0.9, 1.6]}
   # A crane hook coming down at 0.25 m/s through the right palm's path (the palm's height at about t = 3 s).
   - name: hook
     shape: {kind: cylinder, radius_m: 0.04, length_m: 0.3}
     motion:
       type: constant_velocity
-      pose: {position_m: [0.37, -0.48, 1.9]}
+      pose: {position_m: [0.37, -0.48, 2.4]}
       velocity_m_s: [0.0, 0.0, -0.25]
-phases: {precontact_end_s: 4.0, contact_end_s: 7.0, postcontact_end_s: 12.0}
+phases: {precontact_end_s: 6.0, contact_end_s: 9.0, postcontact_end_s: 14.0}
 controller: {approach_duration_s: 1.5}
 contact:
   left: {face: "-x"}
