@@ -159,6 +159,9 @@ def _palm_chain(d: RobotDescription, arm: ArmName, full: kinematics.FullModel) -
 def _check_chains(d: RobotDescription, full: kinematics.FullModel) -> None:
     """Each arm's joints lie on the path from the model's root to its palm, listed base to palm, and none of
     them moves the other arm's palm."""
+    if d.arms.left.palm.frame == d.arms.right.palm.frame:
+        raise SourceProblem(("arms", "right", "palm", "frame"), f"both palms are frame {d.arms.left.palm.frame!r}; "
+                            "each arm has its own palm")
     chains = {arm: _palm_chain(d, arm, full) for arm in ARMS}
     problems: list[tuple[Loc, str]] = []
     for arm, other in (("left", "right"), ("right", "left")):

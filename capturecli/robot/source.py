@@ -59,8 +59,11 @@ def _kind(path: Path, root: ET.Element) -> Kind:
 
 def read_model(path: Path) -> tuple[Kind, ET.Element]:
     """Parse a model file. Raises SourceProblem at `source.file` if it is missing or not MJCF/URDF XML."""
-    if not path.is_file():
+    if not path.exists():
         raise SourceProblem(("source", "file"), f"model file {path} not found")
+    if not path.is_file():
+        raise SourceProblem(("source", "file"), f"model file {path} is not a regular file (a directory, device or "
+                            "pipe); give an MJCF or URDF file")
     if path.stat().st_size > MAX_MODEL_BYTES:
         raise SourceProblem(("source", "file"), f"{path}: larger than {MAX_MODEL_BYTES // 2**20} MB")
     try:

@@ -32,6 +32,7 @@ from capturecli.scenario.sensing_settings import EstimationConfig, SensingConfig
 from capturecli.scenario.shapes import Shape
 from capturecli.scenario.success_settings import SuccessCriteria
 from capturecli.scenario.world_settings import WorldConfig
+from capturecli.yamlio import FieldProblems
 
 ArmName = Literal["left", "right"]
 MAX_PHASE_TIME_S = 3600.0
@@ -100,27 +101,30 @@ class RobotConfig(Model):
 
     @model_validator(mode="after")
     def _initial_within_limits(self) -> RobotConfig:
+        problems: list[tuple[tuple[str | int, ...], str]] = []
         if not self.is_dual_ur5:  # the robot file's joints and limits: scenario/robot_checks.py
-            for arm in ("left", "right"):
-                if getattr(self, arm).base is not None:
-                    raise ValueError(f"{arm}.base: the robot file {self.model!r} places its arms; a base is given "
-                                     "only with model: dual_ur5 (move the robot in its file)")
+            problems += [((arm, "base"), f"the robot file {self.model!r} places its arms; a base is given only with "
+                          "model: dual_ur5 (move the robot in its file)")
+                         for arm in ("left", "right") if getattr(self, arm).base is not None]
             # a field left at its default is no claim (a dumped and re-read scenario carries every default)
             defaults = RobotConfig.model_fields
-            given = [f for f in _DUAL_UR5_ONLY if f in self.model_fields_set
-                     and getattr(self, f) != defaults[f].get_default(call_default_factory=True)]
-            if given:
-                raise ValueError(f"{', '.join(given)}: only model: dual_ur5 reads these; the robot file "
-                                 f"{self.model!r} gives its own limits and palms")
+            problems += [((f,), f"only model: dual_ur5 reads {f}; the robot file {self.model!r} gives its own limits "
+                          "and palms") for f in _DUAL_UR5_ONLY if f in self.model_fields_set
+                         and getattr(self, f) != defaults[f].get_default(call_default_factory=True)]
+            if problems:
+                raise FieldProblems(problems)
             return self
-        lo, hi = self.limits.position_min_rad, self.limits.position_max_rad
         for arm in ("left", "right"):
             if getattr(self, arm).base is None:
-                raise ValueError(f"{arm}.base is required with model: dual_ur5 (where the arm's base sits in the "
-                                 "world)")
+                problems.append(((arm,), "base is required with model: dual_ur5 (where the arm's base sits in the "
+                                 "world)"))
             if len(getattr(self, arm).q_init_rad) != 6:
-                raise ValueError(f"{arm}.q_init_rad: a UR5 arm has 6 joints, got "
-                                 f"{len(getattr(self, arm).q_init_rad)} angles")
+                problems.append(((arm, "q_init_rad"), f"a UR5 arm has 6 joints, got "
+                                 f"{len(getattr(self, arm).q_init_rad)} angles"))
+        if problems:
+            raise FieldProblems(problems)
+        lo, hi = self.limits.position_min_rad, self.limits.position_max_rad
+        for arm in ("left", "right"):
             q = getattr(self, arm).q_init_rad
             for i, qi in enumerate(q):
                 if not lo[i] <= qi <= hi[i]:

@@ -77,6 +77,18 @@ def test_model_file_not_found(tmp_path: Path) -> None:
     assert "source.file (line" in text and f"model file {tmp_path / 'models/dual_ur5.xml'} not found" in text
 
 
+def test_a_model_file_that_is_a_folder_and_one_palm_for_both_arms(tmp_path: Path) -> None:
+    data = _shipped("ur5_pair")
+    (tmp_path / "models").mkdir()
+    data["source"]["file"] = "models"
+    text = _error(_write(tmp_path, data))
+    assert "source.file (line" in text and "is not a regular file" in text
+    data = _shipped("valkyrie")
+    data["arms"]["right"]["palm"]["frame"] = "leftPalm"
+    text = _error(_write(tmp_path, data))
+    assert "(1 problem)" in text and "arms.right.palm.frame (line" in text and "both palms are frame 'leftPalm'" in text
+
+
 def test_mesh_not_found_and_a_mesh_mujoco_cannot_read(tmp_path: Path) -> None:
     text = _model_text("ur5_pair").replace("<worldbody>", '<asset><mesh name="shell" file="meshes/shell.stl"/>'
                                            "</asset>\n  <worldbody>", 1)

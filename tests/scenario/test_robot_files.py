@@ -63,17 +63,20 @@ def test_an_unknown_robot_is_refused(tmp_path: Path) -> None:
 
 
 def test_bases_and_limits_belong_to_the_robot_file(tmp_path: Path) -> None:
-    err = _bad(_edit(tmp_path, "  left:\n    q_init_rad", "  left:\n    base: {position_m: [0, 0, 0]}\n    q_init_rad"))
-    assert "places its arms" in err
+    p = _edit(tmp_path, "  left:\n    q_init_rad", "  left:\n    base: {position_m: [0, 0, 0]}\n    q_init_rad")
+    err = _bad(p)
+    assert "places its arms" in err and f"robot.left.base (line {_line_of(p, 'base:')}" in err
     err = _bad(_edit(tmp_path, "  master: left", "  master: left\n  palm_radius_m: 0.05"))
-    assert "palm_radius_m" in err and "only model: dual_ur5" in err
+    assert "robot.palm_radius_m (line" in err and "only model: dual_ur5" in err
 
 
 def test_the_dual_ur5_needs_its_bases_and_six_angles(tmp_path: Path) -> None:
     text = (SCENARIOS / "paper_va_5kg.yaml").read_text()
     p = tmp_path / "bad.yaml"
     p.write_text(text.replace("    base: {position_m: [-0.45, 0.0, 0.5], rpy_rad: [0.0, 0.0, 0.0]}\n", "", 1))
-    assert "left.base is required" in _bad(p)
+    err = _bad(p)
+    assert "robot.left (line 11" in err and "base is required" in err
     p.write_text(text.replace("q_init_rad: [0.0, -1.5707963267948966, 0.0, -1.5707963267948966, 0.0, 0.0]",
                               "q_init_rad: [0.0, -1.5707963267948966, 0.0, -1.5707963267948966, 0.0, 0.0, 0.0]", 1))
-    assert "a UR5 arm has 6 joints" in _bad(p)
+    err = _bad(p)
+    assert "robot.left.q_init_rad (line" in err and "a UR5 arm has 6 joints" in err
