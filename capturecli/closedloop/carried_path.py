@@ -92,14 +92,6 @@ class PalmsOnBox(NamedTuple):
     error: float
 
 
-def joint_at(arm_model: DualArm, j: int) -> tuple[str, int]:
-    """The arm of q's joint j and the joint's index in that arm (base to palm)."""
-    for a, sl in arm_model.q_slice.items():
-        if sl.start <= j < sl.stop:
-            return a, j - sl.start
-    raise IndexError(f"joint {j} is not in the robot's q (nq = {arm_model.nq})")
-
-
 def contact_placements(s: Scenario, T_O_pre: dict[str, pin.SE3]) -> dict[str, pin.SE3]:
     """Each palm's contact placement in O (on its face's contact point) with the roll of its pre-contact one."""
     return {a: palm_in_object(s, a, 0.0, palm_roll(s, a, T_O_pre[a].rotation)) for a in ARMS}
@@ -134,13 +126,13 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
     for t, T_W_O in path:
         q_prev = q.copy()
         carrying = t > s.phases.contact_end_s + 1e-9
-        step = palms_on_box(s, arm_model, q, T_W_O, contact)
+        # the seed: a redundant arm's self-motion over the interval, as the controller's (robot/redundancy.py)
+        seed = q if t_prev is None else limit_avoiding_self_motion(arm_model, q, t - t_prev)
+        step = palms_on_box(s, arm_model, seed, T_W_O, contact)
         if step.arm:
             return (f"the {step.arm} palm cannot follow the box it carries at t = {t:.2f} s within the joint "
                     f"limits (pose error {step.error:.2g} in m and rad)")
         q = step.q_rad
-        if t_prev is not None:  # a redundant arm's self-motion over the interval, as the controller's
-            q = palms_on_box(s, arm_model, limit_avoiding_self_motion(arm_model, q, t - t_prev), T_W_O, contact).q_rad
         if checker is not None and checker.closest_without_object_m(q, t) < CARRY_CLEARANCE_M:
             hits = [c for c in checker.contacts(q, t)
                     if "object" not in (c.geom_a, c.geom_b) and c.distance_m < CARRY_CLEARANCE_M]
@@ -156,7 +148,7 @@ def carry_problem(s: Scenario, arm_model: DualArm, q_rad: Array, T_O_pre: dict[s
             need = np.abs(q - q_prev) / (t - t_prev) / v_max
             if need.max() > 1.0:
                 j = int(np.argmax(need))
-                arm, i = joint_at(arm_model, j)
+                arm, i = arm_model.arm_joint(j)
                 return (f"carrying the box at t = {t:.2f} s, the {arm} arm's joint {i} would have to "
                         f"turn at {need[j] * CARRY_SPEED_FRACTION:.2f}x its speed limit (a singularity on the way)")
         t_prev = t

@@ -20,7 +20,6 @@ from capturecli.closedloop.precontact_motion import PrecontactMotion, Tail
 from capturecli.precontact.edges import scenario_edge_checker
 from capturecli.precontact.planner import plan_space_time
 from capturecli.precontact.shortcut import rebalance_times, shortcut
-from capturecli.robot.model import load_dual_arm
 from capturecli.spatial import Array
 
 if TYPE_CHECKING:
@@ -59,7 +58,7 @@ def replan_tail(s: Scenario, checker: SceneChecker, motion: PrecontactMotion, ro
         return done(None, f"the re-plan's start at t = {t0:.2f} s is in collision with the estimated scene")
     if not checker.is_clear(q_goal_rad, T):
         return done(None, f"the new posture is in collision with the estimated scene at T = {T:g} s")
-    cfg, lim = s.precontact, load_dual_arm(s.robot).limits
+    cfg, lim = s.precontact, checker.arms.limits
     edges = scenario_edge_checker(s, checker)
     path, stats = plan_space_time(
         edges, q0, q_goal_rad, T, lim.position_min_rad, lim.position_max_rad,

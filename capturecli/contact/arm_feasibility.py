@@ -38,7 +38,6 @@ from capturecli.closedloop.carried_path import (
     IK_TOLERANCE,
     carried_box_path,
     contact_placements,
-    joint_at,
     palms_on_box,
     post_rows,
 )
@@ -156,7 +155,7 @@ def _limit_violations(arm_model: DualArm, kind: Literal["speed", "torque"], rati
     out = []
     for j in np.flatnonzero((ratio > 1.0).any(axis=0)):
         first, worst = int(np.argmax(ratio[:, j] > 1.0)), int(np.argmax(ratio[:, j]))
-        arm, i = joint_at(arm_model, int(j))
+        arm, i = arm_model.arm_joint(int(j))
         out.append(Violation(kind, arm, arm_model.joint_names[arm][i], float(t_s[first]), float(t_s[worst]),
                              float(abs(values[worst, j])), float(limits[j]), float(ratio[worst, j])))
     return out
@@ -250,23 +249,22 @@ def check_carried_trajectory(s: Scenario, arm_model: DualArm, q_precontact_rad: 
         if step.arm:
             violations.append(_reach_violation(arm_model, step.arm, step.q_rad, step.error, t))
             break
-        q = q_path[i] = step.q_rad
+        q_here = q_path[i] = step.q_rad
+        dt = path[i + 1][0] - t if i + 1 < len(path) else 0.0
+        # the next seed: a redundant arm's self-motion over the interval, as the controller's (robot/redundancy.py)
+        q = limit_avoiding_self_motion(arm_model, q_here, dt)
         k = i - (n_ride - 1)
         if k < 0:
-            if i + 1 < len(path):  # a redundant arm's self-motion, as the controller's (robot/redundancy.py)
-                q = limit_avoiding_self_motion(arm_model, q, path[i + 1][0] - t)
             continue
         r = int(rows[k])
         wrench = {a: getattr(traj, f"wrench_{a}_object")[r] for a in ARMS}
-        jm = dyn.holding(q, T_W_O, contact, BoxMotion(*(x[k] for x in box)), wrench)
-        out["q"][k], out["qd"][k], out["qdd"][k], out["tau"][k] = q, jm.qd, jm.qdd, jm.tau
+        jm = dyn.holding(q_here, T_W_O, contact, BoxMotion(*(x[k] for x in box)), wrench)
+        out["q"][k], out["qd"][k], out["qdd"][k], out["tau"][k] = q_here, jm.qd, jm.qdd, jm.tau
         done = k + 1
-        if i + 1 < len(path):
-            dt = path[i + 1][0] - t
+        if dt:
             ahead = jm.qd * dt + 0.5 * jm.qdd * dt * dt
             if np.abs(ahead).max() > IK_STEP_RAD:  # near a singularity: small steps from here (the branch)
                 ahead = np.zeros(nq)
-            q = limit_avoiding_self_motion(arm_model, q, dt)
     followed = int(np.isfinite(q_path[:, 0]).sum())
     dist = checker.closest_holding_m(q_path[:followed], times[:followed], held) if followed else np.full((1, 2), np.inf)
     hit = _clearance_violation(checker, q_path[:followed], times[:followed], dist.min(axis=1), held) \

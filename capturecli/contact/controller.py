@@ -69,11 +69,9 @@ def master_pose_error(R_W_a: Array, p_W_a: Array, R_W_d: Array, p_W_d: Array) ->
 
 
 class CoordinatedController:
-    """The contact- and post-contact-phase controller; holds the commanded angles and the impedance state.
-    joint_limit_avoidance: the secondary task of redundant arms (module docstring); no effect on 6 + 6 joints."""
+    """The contact- and post-contact-phase controller; holds the commanded angles and the impedance state."""
 
-    def __init__(self, s: Scenario, arm_model: DualArm, refs: ReferenceTrack, q_cmd0_rad: Array, *,
-                 joint_limit_avoidance: bool = True) -> None:
+    def __init__(self, s: Scenario, arm_model: DualArm, refs: ReferenceTrack, q_cmd0_rad: Array) -> None:
         c = s.controller
         self.arm_model = arm_model
         self.refs = refs
@@ -97,7 +95,7 @@ class CoordinatedController:
         self.q_max = lim.position_max_rad
         self.qd_max = lim.velocity_max_rad_s
         # the secondary task, where the two tasks leave joint motion free (the dual UR5's 6 + 6 joints: none)
-        self.avoid_limits = joint_limit_avoidance and nq > TASK_DIMENSIONS
+        self.avoid_limits = nq > TASK_DIMENSIONS
         self._q_min_ms, self._q_max_ms = self.q_min[self.order], self.q_max[self.order]
         self.q_cmd = np.array(q_cmd0_rad, dtype=float)
         self._data_cmd = arm_model.new_data()

@@ -79,15 +79,13 @@ def stiffer_servos(spec: mujoco.MjSpec, scale: float) -> None:
             a.biasprm[1] *= scale
 
 
-def heavy_joints(spec: mujoco.MjSpec, joint_names: Collection[str] | None = None) -> None:
+def heavy_joints(spec: mujoco.MjSpec, joint_names: Collection[str]) -> None:
     """Give every arm joint IMPOSED_ARMATURE_KG_M2 of armature (an MjSpec edit, before compiling: the contact
     softness MuJoCo derives at compile time then sees immovable palms). joint_names: the arms' joints
-    (DualArm.joint_names; default: the dual UR5's, every hinge named `left_*` or `right_*`)."""
-    names = None if joint_names is None else frozenset(joint_names)
+    (DualArm.joint_names)."""
+    names = frozenset(joint_names)
     for j in spec.joints:
-        if j.type != mujoco.mjtJoint.mjJNT_HINGE:
-            continue
-        if (j.name in names) if names is not None else j.name.startswith(("left_", "right_")):
+        if j.type == mujoco.mjtJoint.mjJNT_HINGE and j.name in names:
             j.armature = IMPOSED_ARMATURE_KG_M2
 
 

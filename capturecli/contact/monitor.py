@@ -109,8 +109,7 @@ def detect_events(s: Scenario, x: MonitorInput, held_from_s: float, *, arm_model
     at_limit = (x.q_rad <= lo + JOINT_LIMIT_MARGIN_RAD) | (x.q_rad >= hi - JOINT_LIMIT_MARGIN_RAD)
     if at_limit.any():
         k, j = (int(v[0]) for v in np.nonzero(at_limit))
-        arm = next(a for a, sl in arms.q_slice.items() if sl.start <= j < sl.stop)
-        i = j - arms.q_slice[arm].start  # the joint's index in its arm, base to palm
+        arm, i = arms.arm_joint(j)  # the joint's index in its arm, base to palm
         ev.append(Event(float(t[k]), "joint_limit", arm, f"{arm} joint {i} reached its limit "
                         f"({x.q_rad[k, j]:.3f} rad)"))
     seen: set[str] = set()

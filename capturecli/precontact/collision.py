@@ -29,7 +29,6 @@ from capturecli.precontact.pairs import PairPolicy, collision_pairs
 from capturecli.precontact.resolution import DISTANCE_TOLERANCE_M, pair_lever_arms_m
 from capturecli.precontact.scene_speeds import SceneSpeeds, pair_bodies
 from capturecli.precontact.scene_track import SceneTrack
-from capturecli.robot.model import load_dual_arm
 from capturecli.robot.scene import MjScene, build_scene
 from capturecli.scenario.motion import Poses
 from capturecli.spatial import Array, quat_wxyz_from_rotation
@@ -75,8 +74,8 @@ class SceneChecker:
     def __init__(self, s: Scenario, *, keep_m: float | None = None, look_ahead_m: float | None = None,
                  tolerance_m: float = DISTANCE_TOLERANCE_M) -> None:
         cfg = s.precontact
-        self.arms = load_dual_arm(s.robot)  # the robot's kinematics and joint limits
         probe = build_scene(s)
+        self.arms = probe.arms  # the robot's kinematics and joint limits
         self.policy: PairPolicy = collision_pairs(probe, s)
         self.resolution_m = cfg.edge_resolution_m
         self.keep_m = 0.5 * cfg.edge_resolution_m if keep_m is None else float(keep_m)

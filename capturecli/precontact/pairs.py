@@ -22,7 +22,6 @@ from typing import TYPE_CHECKING, Literal, NamedTuple
 import mujoco
 import numpy as np
 
-from capturecli.robot.model import load_dual_arm
 from capturecli.robot.scene import set_robot
 
 if TYPE_CHECKING:
@@ -68,14 +67,15 @@ def _joints_apart(m: mujoco.MjModel, a: int, b: int) -> int:
             out.append(body)
         return out
     pa, pb = up(int(m.geom_bodyid[a])), up(int(m.geom_bodyid[b]))
-    common = next(x for x in pa if x in set(pb))
+    in_b = set(pb)
+    common = next(x for x in pa if x in in_b)
     return sum(int(m.body_jntnum[x]) for x in pa[:pa.index(common)] + pb[:pb.index(common)])
 
 
 def _distance_spread(scene: MjScene, s: Scenario, pairs: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
     """Smallest and largest distance of each robot pair over random configurations within the joint limits."""
     m, d = scene.model, scene.new_data()
-    lim = load_dual_arm(s.robot).limits
+    lim = scene.arms.limits
     lo = np.maximum(lim.position_min_rad, -np.pi)
     hi = np.minimum(lim.position_max_rad, np.pi)
     rng = np.random.default_rng(0)
@@ -104,7 +104,7 @@ def collision_pairs(scene: MjScene, s: Scenario) -> PairPolicy:
                 checked.append(CollisionPair(name[a], name[b], cfg.object_clearance_m, "object"))
             else:
                 checked.append(CollisionPair(name[a], name[b], cfg.clearance_m, "scene"))
-    skip = load_dual_arm(s.robot).self_collision_skip_joints
+    skip = scene.arms.self_collision_skip_joints
     candidates = [(a, b) for a in moving for b in robot
                   if not (b in moving and b <= a) and not _adjacent(m, a, b)
                   and (skip <= 1 or _joints_apart(m, a, b) > skip)]

@@ -117,9 +117,6 @@ class CoalScene:
         return np.array([gd.distanceResults[k].min_distance for k in range(len(self.pairs))])
 
 
-# Samples between two looks at the deadline: every one (a look costs ~0.1 us; one sample of a robot whose collision
-# geometry is meshes took up to 1 s, measured on TIAGo Pro, and 256 of them overran a 60 s timeout by 3 minutes).
-RECHECK_BLOCK = 1
 
 
 def recheck_times(t0_s: float, t1_s: float, rate_hz: float) -> Array:
@@ -146,7 +143,9 @@ def recheck(s: Scenario, trajectory: Trajectory, policy: PairPolicy, rate_hz: fl
     best: list[tuple[float, float, int, Array]] = [(np.inf, 0.0, -1, np.zeros(3))] * 2
     collisions = below = 0
     for k in range(len(t)):
-        if deadline is not None and k % RECHECK_BLOCK == 0:
+        # the deadline at every sample (a look costs ~0.1 us; a sample of a robot whose collision geometry is meshes
+        # took up to 1 s, measured on TIAGo Pro, and looking every 256 overran a 60 s timeout by 3 minutes)
+        if deadline is not None:
             deadline.check("the re-check", f"{k} of {len(t)} samples at {rate_hz:g} Hz done")
         pin.forwardKinematics(cs.model, cs.data, q[k])
         hit = low = False

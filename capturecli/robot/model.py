@@ -79,10 +79,16 @@ class DualArm:
     def arm_limits(self, arm: str) -> JointLimitArrays:
         return self.limits.of(self.q_slice[arm])
 
+    def arm_joint(self, j: int) -> tuple[str, int]:
+        """The arm of q's joint j and the joint's index in that arm (0: the one nearest the base)."""
+        for arm, sl in self.q_slice.items():
+            if sl.start <= j < sl.stop:
+                return arm, j - sl.start
+        raise IndexError(f"joint {j} is not in the robot's q (nq = {self.nq})")
+
     def joint_label(self, j: int) -> str:
         """q's joint j in words: 'joint 2 of the right arm (rightShoulderRoll)'."""
-        arm = next(a for a, sl in self.q_slice.items() if sl.start <= j < sl.stop)
-        i = j - self.q_slice[arm].start
+        arm, i = self.arm_joint(j)
         return f"joint {i + 1} of the {arm} arm ({self.joint_names[arm][i]})"
 
 
@@ -138,13 +144,8 @@ def _collision_from_mjcf_text(xml: str) -> tuple[pin.Model, pin.GeometryModel]:
 
 def load_collision_model(robot: RobotConfig) -> tuple[pin.Model, pin.GeometryModel]:
     """The pinocchio model and a fresh copy of its collision geometry (the robot's capsules, for coal)."""
-    model, geom = _collision_from_mjcf_text(robot_mjcf(robot))
+    model, geom = _collision_from_mjcf_text(load_dual_arm(robot).mjcf)
     return model, geom.copy()
-
-
-def robot_mjcf(robot: RobotConfig) -> str:
-    """The MuJoCo model text of the scenario's robot (see DualArm.mjcf)."""
-    return load_dual_arm(robot).mjcf if not robot.is_dual_ur5 else dual_arm_mjcf(robot)
 
 
 @lru_cache(maxsize=16)

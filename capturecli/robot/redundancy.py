@@ -1,9 +1,9 @@
 """Redundant arms (more than 6 joints): how their self-motion is used while a palm is held in place.
 
 The controller keeps a redundant arm away from its joint limits in the null space of its palm tasks
-(contact/nullspace.py: qdot_0 = -k (q - q_mid) / range^2, projected onto the exact null space). A path followed
-by IK (the carried-path checks, closedloop/carried_path.py and contact/arm_feasibility.py) must take the same
-self-motion, else it drifts along the self-motion manifold into a limit the controller avoids (measured on
+(contact/nullspace.py: qdot_0 = -k dH/dq of Chan and Dubey's limit cost, projected onto the exact null space). A
+path followed by IK (the carried-path checks, closedloop/carried_path.py and contact/arm_feasibility.py) must take
+the same self-motion, else it drifts along the self-motion manifold into a limit the controller avoids (measured on
 valkyrie_va_5kg: the left shoulder roll ran into its limit 1.1 s into post-contact without it). A 6-joint arm
 has no self-motion: nothing here changes it.
 """

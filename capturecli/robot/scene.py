@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 from capturecli.robot.mjcf import ARMS, ENV_BIT, OBJECT_BIT, ROBOT_BIT
-from capturecli.robot.model import load_dual_arm
+from capturecli.robot.model import DualArm, load_dual_arm
 from capturecli.scenario.env import object_pose_riding, object_twist_riding
 from capturecli.spatial import Array, quat_wxyz_from_rotation
 
@@ -72,6 +72,7 @@ class MjScene:
     palm_geoms: dict[str, int]
     robot_bodies: tuple[int, ...]  # the robot's bodies (the world body excluded)
     palm_bodies: dict[str, int]  # the body each palm plate is on (below its wrist sensor)
+    arms: DualArm  # the robot's kinematics, joints and limits (the scene's robot is built from arms.mjcf)
 
     def new_data(self) -> mujoco.MjData:
         return mujoco.MjData(self.model)
@@ -190,6 +191,7 @@ def build_scene(
         palm_geoms={a: m.geom(f"{a}_palm_plate").id for a in ARMS},
         robot_bodies=tuple(sorted(bodies)),
         palm_bodies={a: int(m.geom_bodyid[m.geom(f"{a}_palm_plate").id]) for a in ARMS},
+        arms=arms,
     )
 
 

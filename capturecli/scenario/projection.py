@@ -19,10 +19,8 @@ def projection(s: Scenario, reads: Sequence[str]) -> dict[str, Any]:
     read: a stage's result no longer holds once the robot file or its model file changes."""
     data = s.model_dump(mode="json")
     out: dict[str, Any] = {}
-    if not s.robot.is_dual_ur5 and ("*" in reads or any(p.partition(".")[0] == "robot" for p in reads)):
-        from capturecli.robot.stage_model import robot_file_digest
-
-        out["robot_file_sha256"] = robot_file_digest(s.robot.model)
+    if "*" in reads or any(p.partition(".")[0] == "robot" for p in reads):
+        out |= robot_identity(s)
     if "*" in reads:
         return out | {k: v for k, v in data.items() if k not in PRESENTATION}
     for path in reads:
@@ -32,6 +30,16 @@ def projection(s: Scenario, reads: Sequence[str]) -> dict[str, Any]:
         else:
             out[section] = data[section]
     return out
+
+
+def robot_identity(s: Scenario) -> dict[str, str]:
+    """What of the scenario's robot lies outside the scenario: for a robot file, the digest of its and its model
+    file's bytes (`robot_file_sha256`); nothing for the built-in dual UR5 (its hashes are as before robot files)."""
+    if s.robot.is_dual_ur5:
+        return {}
+    from capturecli.robot.stage_model import robot_file_digest
+
+    return {"robot_file_sha256": robot_file_digest(s.robot.model)}
 
 
 def projection_hash(s: Scenario, reads: Sequence[str]) -> str:

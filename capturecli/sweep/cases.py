@@ -15,6 +15,7 @@ from pydantic import ValidationError
 from capturecli.data import resolve_input
 from capturecli.errors import BadInput
 from capturecli.scenario import Scenario, load_scenario, scenario_hash
+from capturecli.scenario.projection import robot_identity
 from capturecli.sweep.model import Parameter, Sweep
 from capturecli.sweep.paths import PathError, set_path
 from capturecli.yamlio import load_model
@@ -67,15 +68,17 @@ def case_id(index: int, inputs: dict[str, Any]) -> str:
 
 def case_key(case: Case, stages: list[str], metrics: list[str]) -> str:
     """What a finished row answers to: the tool version, the case's whole scenario (the base scenario's
-    content with the inputs applied; its name and description aside), the stages and the metrics. A row
+    content with the inputs applied; its name and description aside) and its robot file's content if it names
+    one (projection.robot_identity), the stages and the metrics. A row
     whose key differs is stale (the base scenario, the sweep's stages or metrics, or the tool changed) and
     the case runs again (its stages' artifacts are reused where still up to date)."""
     from capturecli import __version__
 
     what = scenario_hash(case.scenario.model_copy(update={"name": "", "description": ""})) \
         if case.scenario is not None else f"invalid: {case.error}"
+    robot = robot_identity(case.scenario) if case.scenario is not None else {}  # a robot file's content too
     text = json.dumps({"tool_version": __version__, "case_id": case.case_id, "scenario": what,
-                       "stages": list(stages), "metrics": list(metrics)}, sort_keys=True)
+                       "stages": list(stages), "metrics": list(metrics)} | robot, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
 
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from capturecli.closedloop.carried_path import joint_at
 from capturecli.contact.arm_feasibility import _limit_violations
 from capturecli.contact.monitor import MonitorInput, detect_events
 from capturecli.contact.references import Phase
@@ -20,13 +19,13 @@ def valkyrie():
     return dual_arm_of_robot_file("valkyrie")
 
 
-def test_joint_at_maps_q_indices_to_arm_joints(valkyrie) -> None:
-    assert joint_at(valkyrie, 0) == ("left", 0)
-    assert joint_at(valkyrie, 6) == ("left", 6)
-    assert joint_at(valkyrie, 7) == ("right", 0)
-    assert joint_at(valkyrie, 13) == ("right", 6)
+def test_arm_joint_maps_q_indices_to_arm_joints(valkyrie) -> None:
+    assert valkyrie.arm_joint(0) == ("left", 0)
+    assert valkyrie.arm_joint(6) == ("left", 6)
+    assert valkyrie.arm_joint(7) == ("right", 0)
+    assert valkyrie.arm_joint(13) == ("right", 6)
     with pytest.raises(IndexError):
-        joint_at(valkyrie, 14)
+        valkyrie.arm_joint(14)
 
 
 def test_a_joint_limit_of_the_right_arm_is_named_by_its_index_in_that_arm(default_scenario, valkyrie) -> None:

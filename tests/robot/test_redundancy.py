@@ -5,6 +5,7 @@ least-norm rates are the pseudo-inverse's, and the IK reaches poses of 7-joint a
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from capturecli.contact.nullspace import joint_limit_cost
@@ -35,6 +36,11 @@ def test_self_motion_keeps_the_palms_in_place(valkyrie: DualArm) -> None:
         for arm in ("left", "right"):
             T, T2 = (palm_placement(valkyrie, valkyrie.new_data(), x, arm) for x in (q, q2))
             assert np.abs(T2.translation - T.translation).max() < 1e-6  # second order in dt
+            assert np.abs(T2.rotation - T.rotation).max() < 1e-6
+            # the motion is self-motion: the palm Jacobian maps it to (almost) nothing on all six rows
+            dq = (q2 - q)[valkyrie.q_slice[arm]]
+            J = palm_jacobian(valkyrie, valkyrie.new_data(), q, arm)
+            assert np.linalg.norm(J @ dq) < 1e-3 * np.linalg.norm(dq)
 
 
 def test_relaxing_a_posture_moves_it_from_its_limits_not_its_palm(valkyrie: DualArm) -> None:
@@ -45,7 +51,7 @@ def test_relaxing_a_posture_moves_it_from_its_limits_not_its_palm(valkyrie: Dual
     target = palm_placement(valkyrie, valkyrie.new_data(), q, "left")
     q2 = relax_posture(valkyrie, "left", q, target, 1e-9)
     reached = palm_placement(valkyrie, valkyrie.new_data(), q2, "left")
-    assert np.linalg.norm((reached.inverse() * target).translation) < 1e-8
+    assert np.linalg.norm(pin.log6(reached.inverse() * target).vector) < 1e-8  # position and orientation
     before, after = (joint_limit_cost(x[sl], lim.position_min_rad, lim.position_max_rad) for x in (q, q2))
     assert after < 0.5 * before
 

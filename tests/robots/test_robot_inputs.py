@@ -14,6 +14,7 @@ from capturecli.data import data_dir
 from capturecli.precontact.moving_arrival import arrival_joint_velocity
 from capturecli.robot.model import load_dual_arm, palm_jacobian
 from capturecli.scenario import load_scenario
+from capturecli.sweep.cases import Case, case_key
 from tests.helpers import SCENARIOS, run_cli
 
 
@@ -49,6 +50,20 @@ def test_an_edited_robot_file_makes_its_artifacts_stale(tmp_path: Path) -> None:
     r = run_cli("simulate-contact", str(scenario), "--pre", str(pre), "--post", str(post), "-o", str(tmp_path / "s"))
     assert r.returncode == 2 and "another version of its robot file" in r.stderr, r.stderr
     assert not (tmp_path / "s").exists()
+
+
+def test_a_sweep_row_is_stale_once_its_robot_file_or_model_file_changes(tmp_path: Path) -> None:
+    scenario = load_scenario(_copy_valkyrie(tmp_path))
+    case = Case(0, "c0", {}, scenario, None)
+    keys = [case_key(case, ["plan-precontact"], [])]
+    robot, urdf = tmp_path / "valkyrie.yaml", tmp_path / "valkyrie/valkyrie.urdf"
+    robot.write_text(robot.read_text() + "# edited\n")
+    keys.append(case_key(case, ["plan-precontact"], []))
+    urdf.write_text(urdf.read_text() + "<!-- edited -->\n")
+    keys.append(case_key(case, ["plan-precontact"], []))
+    assert len(set(keys)) == 3
+    dual_ur5 = Case(0, "c0", {}, load_scenario(SCENARIOS / "paper_va_5kg.yaml"), None)
+    assert case_key(dual_ur5, ["plan-precontact"], []) == case_key(dual_ur5, ["plan-precontact"], [])
 
 
 def test_a_redundant_arms_arrival_rates_give_each_palm_its_twist() -> None:

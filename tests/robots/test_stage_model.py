@@ -96,7 +96,8 @@ def test_the_stage_text_keeps_the_robot_files_palms(staged: tuple[str, DualArm, 
         pin.framesForwardKinematics(robot.model, ref, q_ref)
         for arm in ARMS:
             T, T_ref = palm_placement(arms, data, q, arm), ref.oMf[robot.arms[arm].palm_frame]
-            worst = max(worst, np.abs(T.translation - T_ref.translation).max())
+            worst = max(worst, np.abs(T.translation - T_ref.translation).max(),
+                        np.abs(T.rotation - T_ref.rotation).max())  # a misplaced palm site turns it
     assert worst < XML_ROUNDING_M
 
 
