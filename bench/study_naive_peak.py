@@ -53,8 +53,8 @@ from capturecli.artifacts.postcontact_trajectory import (  # noqa: E402
 from capturecli.artifacts.precontact_plan import PrecontactPlan, read_precontact_plan  # noqa: E402
 from capturecli.contact.metrics import CaptureMetrics, capture_metrics  # noqa: E402
 from capturecli.contact.simulate import simulate_capture  # noqa: E402
-from capturecli.robot.mjcf import SERVO_KP  # noqa: E402
 from capturecli.robot.scene import MjScene, build_scene  # noqa: E402
+from capturecli.robot.ur5 import SERVO_KP  # noqa: E402
 from capturecli.scenario import Scenario, load_scenario  # noqa: E402
 from capturecli.yamlio import to_yaml  # noqa: E402
 

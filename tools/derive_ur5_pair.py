@@ -1,7 +1,7 @@
 """Write the shipped dual-UR5 model (capturecli/data/robots/ur5_pair/dual_ur5.xml) from the project's own
 MJCF generator (capturecli/robot/mjcf.py), with the paper's bases (scenario paper_va_5kg) and UR5 limits.
 
-The file is that generator's text with each arm's palm site and palm plate left out: the robot loader adds
+The file is that generator's text without each arm's palm site and palm plate: the robot loader adds
 them from the robot file's palm section (ur5_pair.yaml), so the contact plate is described in one place.
 tests/robots/test_shipped.py checks that the file is current.
 
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from capturecli.robot.mjcf import ARMS, dual_arm_mjcf
+from capturecli.robot.mjcf import dual_arm_mjcf
 from capturecli.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -24,10 +24,7 @@ HEADER = ("<!-- Written by tools/derive_ur5_pair.py from capturecli/robot/mjcf.p
 
 def ur5_pair_mjcf() -> str:
     """The shipped file's text."""
-    text = dual_arm_mjcf(load_scenario(SCENARIO).robot)
-    dropped = tuple(f'name="{arm}_palm"' for arm in ARMS) + tuple(f'name="{arm}_palm_plate"' for arm in ARMS)
-    lines = [ln for ln in text.splitlines() if not any(d in ln for d in dropped)]
-    return HEADER + "\n".join(lines) + "\n"
+    return HEADER + dual_arm_mjcf(load_scenario(SCENARIO).robot, with_plates=False)
 
 
 def main() -> None:

@@ -114,7 +114,9 @@ class ContactWrenches:
         if n == 0:
             return out
         c = data.contact
-        code = self.table[c.geom1[:n], c.geom2[:n]]
+        # A contact within its geoms' margin but not yet active (distance > margin - gap) has no force row
+        # (efc_address -1): it pushes nothing.
+        code = self.table[c.geom1[:n], c.geom2[:n]] * (c.efc_address[:n] >= 0)
         rows = np.flatnonzero(code)
         if rows.size == 0:
             return out

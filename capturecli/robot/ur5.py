@@ -11,41 +11,14 @@ Limits: +-2 pi on every joint (the elbow's +-pi as in the URDF), 3.15 rad/s (sho
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numpy as np
 
-JOINT_NAMES: tuple[str, ...] = (
-    "shoulder_pan",
-    "shoulder_lift",
-    "elbow",
-    "wrist_1",
-    "wrist_2",
-    "wrist_3",
-)
+from capturecli.robot.ur_arm import JOINT_NAMES, LinkData, UrArm
+
+__all__ = ["JOINT_NAMES", "LinkData", "UR5"]
+
 N_JOINTS = 6
 HALF_PI = np.pi / 2
-
-
-class LinkData(NamedTuple):
-    """One UR5 link: the joint that moves it, placed in its parent link's frame."""
-
-    name: str
-    joint: str
-    joint_xyz_m: tuple[float, float, float]  # joint origin in the parent link frame
-    joint_rpy_rad: tuple[float, float, float]
-    axis: tuple[float, float, float]  # joint axis in this link's frame
-    mass_kg: float
-    com_m: tuple[float, float, float]  # centre of mass in this link's frame
-    cylinder_radius_m: float  # of the inertia approximation
-    cylinder_length_m: float
-
-    @property
-    def diag_inertia_kg_m2(self) -> tuple[float, float, float]:
-        """Principal inertia about the centre of mass (cylinder along the link's z axis)."""
-        m, r, length = self.mass_kg, self.cylinder_radius_m, self.cylinder_length_m
-        ixx = m * (3.0 * r * r + length * length) / 12.0
-        return (ixx, ixx, m * r * r / 2.0)
 
 
 LINKS: tuple[LinkData, ...] = (
@@ -76,3 +49,24 @@ EFFORT_MAX_NM = (150.0, 150.0, 150.0, 28.0, 28.0, 28.0)
 ACCELERATION_MAX_RAD_S2 = (4.0, 4.0, 4.0, 6.0, 6.0, 6.0)
 # Reflected rotor inertia (kg m^2) of the harmonic drives, used by the physics only.
 ARMATURE_KG_M2 = (0.1, 0.1, 0.05, 0.02, 0.02, 0.02)
+
+# Collision capsules per link, in the link's frame: (radius m, from xyz, to xyz). Dimensions follow the
+# UR5 housings (shoulder and elbow drives ~0.06 m radius, wrists ~0.045 m).
+CAPSULES = {
+    "shoulder_link": ((0.06, (0.0, 0.0, -0.03), (0.0, 0.0, 0.03)),),
+    "upper_arm_link": ((0.06, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), (0.05, (0.0, 0.0, 0.07), (0.0, 0.0, 0.36)),
+                       (0.05, (0.0, 0.0, 0.425), (0.0, -0.03, 0.425))),
+    "forearm_link": ((0.04, (0.0, 0.0, 0.06), (0.0, 0.0, 0.35)),),
+    "wrist_1_link": ((0.0425, (0.0, 0.01, 0.0), (0.0, 0.05, 0.0)),),
+    "wrist_2_link": ((0.0425, (0.0, 0.0, 0.05), (0.0, 0.0, 0.06)),),
+    "wrist_3_link": ((0.0375, (0.0, 0.03, 0.0), (0.0, 0.06, 0.0)),),
+}
+SERVO_KP = (6000.0, 6000.0, 4000.0, 800.0, 800.0, 400.0)  # N m / rad
+
+UR5 = UrArm(
+    model="UR5", links=LINKS, base_mass_kg=BASE_MASS_KG, base_diag_inertia_kg_m2=(0.0044, 0.0044, 0.0072),
+    base_radius_m=0.075, base_height_m=0.086, tool0_xyz_m=TOOL0_XYZ_M, tool0_rpy_rad=TOOL0_RPY_RAD,
+    capsules=CAPSULES, position_min_rad=POSITION_MIN_RAD, position_max_rad=POSITION_MAX_RAD,
+    velocity_max_rad_s=VELOCITY_MAX_RAD_S, acceleration_max_rad_s2=ACCELERATION_MAX_RAD_S2,
+    effort_max_nm=EFFORT_MAX_NM, armature_kg_m2=ARMATURE_KG_M2, servo_kp_nm_rad=SERVO_KP,
+)

@@ -18,7 +18,7 @@ from tests.contact.inputs import ELBOW_UP_SEED
 G = np.array([0.0, 0.0, -9.81])
 
 
-def _squeezing(s, standoff_m: float):
+def _squeezing(s, standoff_m: float, edit_spec=None):
     """Both palms `standoff_m` off the faces (negative: pressed in) of the box where it is at t = 12.5 s,
     held by the servos, the platform stopped there; the physics stepped 1 s so it settles."""
     arms = load_dual_arm(s.robot)
@@ -26,7 +26,7 @@ def _squeezing(s, standoff_m: float):
     q = ELBOW_UP_SEED.copy()
     for arm in ("left", "right"):
         q = solve_palm_ik(arms, arm, palm_in_world(s, arm, pin.SE3(R, p), standoff_m), q, s.robot.limits).q_rad
-    scene = build_scene(s)
+    scene = build_scene(s, edit_spec=edit_spec)
     d = scene.new_data()
     set_env(scene, d, s, 12.5)
     d.qvel[:] = 0.0  # the platform and the box stand still: this is about sensing, not the moving platform
@@ -59,12 +59,12 @@ def test_sensed_squeeze_matches_the_contact_forces(squeezed) -> None:
         np.testing.assert_allclose(W[3:], truth[arm][3:], atol=0.05)
 
 
-def test_contact_wrenches_agree_with_mj_contact_force(squeezed) -> None:
-    """The efc_force shortcut (elliptic cones) against MuJoCo's own mj_contactForce, contact by contact."""
-    scene, d = squeezed
+def _by_mj_contact_force(scene, d) -> dict[str, np.ndarray]:
+    """Each palm's wrench on the box (palm frame, about the palm site) from MuJoCo's own mj_contactForce,
+    contact by contact (zero for a contact with no force row)."""
     m = scene.model
     obj = int(m.body_geomadr[scene.object_body])
-    c6 = np.zeros(6)
+    c6, out = np.zeros(6), {}
     for arm, plate in scene.palm_geoms.items():
         site = scene.palm_site[arm]
         f, tau = np.zeros(3), np.zeros(3)
@@ -78,7 +78,16 @@ def test_contact_wrenches_agree_with_mj_contact_force(squeezed) -> None:
             f += fw
             tau += tw + np.cross(c.pos - d.site_xpos[site], fw)
         R = d.site_xmat[site].reshape(3, 3)
-        np.testing.assert_allclose(ContactWrenches(scene)(d)[arm], np.r_[R.T @ f, R.T @ tau], atol=1e-9)
+        out[arm] = np.r_[R.T @ f, R.T @ tau]
+    return out
+
+
+def test_contact_wrenches_agree_with_mj_contact_force(squeezed) -> None:
+    """The efc_force shortcut (elliptic cones) against MuJoCo's own mj_contactForce, contact by contact."""
+    scene, d = squeezed
+    ref = _by_mj_contact_force(scene, d)
+    for arm in scene.palm_geoms:
+        np.testing.assert_allclose(ContactWrenches(scene)(d)[arm], ref[arm], atol=1e-9)
 
 
 def test_palm_weight_is_removed_in_free_air(default_scenario) -> None:
@@ -88,3 +97,21 @@ def test_palm_weight_is_removed_in_free_air(default_scenario) -> None:
     for arm in ("left", "right"):
         np.testing.assert_allclose(_sensed(scene, d, arm), 0.0, atol=0.1)  # < 2 % of the 5.9 N it removes
         np.testing.assert_allclose(ContactWrenches(scene)(d)[arm], 0.0)
+
+
+def test_a_listed_contact_without_a_force_row_pushes_nothing(default_scenario) -> None:
+    """With a detection margin on the plates (1 mm, and as large a gap), MuJoCo lists contacts it leaves out of
+    the solver (exclude, efc_address -1): they count as no push, and the palms' wrenches still agree with
+    mj_contactForce contact by contact."""
+    def detect_early(spec: mujoco.MjSpec) -> None:
+        for arm in ("left", "right"):
+            plate = spec.geom(f"{arm}_palm_plate")
+            plate.margin = plate.gap = 1e-3
+
+    scene, d = _squeezing(default_scenario, 0.0003, detect_early)
+    plates = set(scene.palm_geoms.values())
+    assert any(d.contact[i].efc_address == -1 for i in range(d.ncon)
+               if {int(d.contact[i].geom1), int(d.contact[i].geom2)} & plates)
+    ref = _by_mj_contact_force(scene, d)
+    for arm in scene.palm_geoms:
+        np.testing.assert_allclose(ContactWrenches(scene)(d)[arm], ref[arm], atol=1e-9)

@@ -39,6 +39,10 @@ def test_ur5_pair_model_file_is_what_the_tool_writes() -> None:
     assert (ROBOTS / "ur5_pair" / "dual_ur5.xml").read_text() == _tool("derive_ur5_pair").ur5_pair_mjcf()
 
 
+def test_ur10_pair_model_file_is_what_the_tool_writes() -> None:
+    assert (ROBOTS / "ur10_pair" / "dual_ur10.xml").read_text() == _tool("derive_ur10_pair").ur10_pair_mjcf()
+
+
 def test_valkyrie_model_file_is_what_the_tool_writes() -> None:
     tool = _tool("derive_valkyrie")
     if not (tool.DEFAULT_SOURCE / "robots" / tool.URDF_NAME).is_file():

@@ -32,7 +32,7 @@ def _scenario(robot: str) -> Scenario:
                                                      right=ArmConfig(q_init_rad=q))})
 
 
-@pytest.fixture(scope="module", params=("ur5_pair", "valkyrie"))
+@pytest.fixture(scope="module", params=("ur5_pair", "ur10_pair", "valkyrie"))
 def staged(request: pytest.FixtureRequest) -> tuple[str, DualArm, MjScene]:
     s = _scenario(request.param)
     return request.param, load_dual_arm(s.robot), build_scene(s)
