@@ -155,7 +155,7 @@ def test_shell_completion_installs_and_completes(tmp_path: Path) -> None:
     runner = CliRunner()
     for words, cword, expected in (("capture ru", "1", ["run"]),
                                    ("capture run paper_v", "2", ["paper_va_5kg", "paper_va_5kg_cosim"]),
-                                   ("capture sweep paper_fig", "2", ["paper_fig7", "paper_fig8"])):
+                                   ("capture sweep paper_fig", "2", ["paper_fig7", "paper_fig8", "paper_fig8_e2e"])):
         r = runner.invoke(app, [], prog_name="capture", env={"_CAPTURE_COMPLETE": "complete_bash",
                                                              "COMP_WORDS": words, "COMP_CWORD": cword})
         assert r.stdout.split() == expected, words
