@@ -2,7 +2,7 @@
 Run on demand (about 20 s):
 
     .venv/bin/python bench/study_palm_vibration.py [--scenario scenarios/paper_fig8_f20_s1_e2e.yaml]
-        [--from 10.5] [--to 12.0] [--plot vibration.png]
+        [--default-contacts] [--from 10.5] [--to 11.5] [--plot vibration.png]
 
 It runs optimise-postcontact and plan-precontact by the CLI, then simulate-contact's loop in this process with
 a probe on MuJoCo's step (mujoco.mj_step wrapped for the run: the loop calls it by name), which records after
@@ -10,11 +10,15 @@ every step, per palm, the palm-plate/object contacts, their deepest penetration 
 It prints per 0.1 s window the share of steps in which a palm has no contact, the mean and spread of its
 force and penetration, and the box's slip in the master palm; --plot draws force and penetration against time.
 
-Measured on paper_fig8_f20_s1_e2e (2026-12-22): from 10.5 s to 11.5 s each palm is out of contact in 6-16 % of
-the steps, single steps about every 7 ms, alternating between the palms, while its penetration swings between
-0 and 8-16 um (mean 3-5 um): a vibration at about 140 Hz against the box. It stays with a
-0.5 ms physics step, a 2 ms control period, a detection margin on the plates and MuJoCo's CCD tolerance at 1e-10;
-stiffer contacts (solref 0.004-0.005 s) halve the box's creep; softer ones double it.
+--default-contacts runs the scenario without its simulation.object_contact (the project's time-constant contacts).
+
+Measured on paper_fig8_f20_s1_e2e (2026-12-22), 10.5-11.5 s. With --default-contacts each palm is out of contact
+in 6-16 % of the steps, single steps about every 7 ms, alternating between the palms, while its penetration swings
+between 0 and 8-16 um (mean 3-5 um): the palms rock against the faces at 130-160 Hz, and the box creeps 4.3 mm
+along them over the capture. As shipped (direct-form contacts): out of contact in 1-7 % of the steps until 10.9 s
+and 0-2 % from 11.2 s, the normal force's spread (std) 5-11 N; tracking error 1.9 mm at 11.5 s (4.7 mm with the
+default contacts). docs/contact.md lists what
+else was tried.
 """
 
 from __future__ import annotations
@@ -83,8 +87,22 @@ def main() -> None:
     p.add_argument("--from", dest="t0", type=float, default=10.5)
     p.add_argument("--to", dest="t1", type=float, default=11.5)
     p.add_argument("--plot", type=Path, default=None)
+    p.add_argument("--default-contacts", action="store_true",
+                   help="without the scenario's simulation.object_contact (the default time-constant contacts)")
     a = p.parse_args()
-    s = load_scenario(a.scenario)
+    with tempfile.TemporaryDirectory() as tmp:
+        scenario = a.scenario
+        if a.default_contacts:
+            scenario = Path(tmp) / a.scenario.name
+            lines = a.scenario.read_text().splitlines(keepends=True)  # the section stays, with a default in it
+            scenario.write_text("".join("  timestep_s: 0.001\n" if ln.lstrip().startswith("object_contact:") else ln
+                                        for ln in lines))
+        run(scenario, a)
+
+
+def run(scenario: Path, a: argparse.Namespace) -> None:
+    """Simulate `scenario` with the probe on and print (and plot) what it recorded."""
+    s = load_scenario(scenario)
     probe = ContactProbe(a.t0, a.t1)
     step = mujoco.mj_step
 
@@ -93,7 +111,7 @@ def main() -> None:
         probe.record(m, d)
 
     with tempfile.TemporaryDirectory() as tmp:
-        pre, post = _artifacts(a.scenario, Path(tmp))
+        pre, post = _artifacts(scenario, Path(tmp))
         plan, traj = read_precontact_plan(pre, s), read_postcontact_trajectory(post, s)
         mujoco.mj_step = probed_step
         try:
@@ -102,7 +120,7 @@ def main() -> None:
             mujoco.mj_step = step
     r = np.array(probe.rows)
     t = r[:, 0]
-    print(f"{a.scenario.name}: {len(t)} physics steps from {a.t0} s to {a.t1} s")
+    print(f"{scenario.name}: {len(t)} physics steps from {a.t0} s to {a.t1} s")
     head = " | ".join(f"{arm}: no contact, force mean/std (N), depth mean/min/max (um)" for arm in ARMS)
     print(f"window (s) | {head}")
     for lo in np.arange(a.t0, a.t1 - 1e-9, 0.1):

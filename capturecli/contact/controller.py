@@ -23,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from capturecli.contact.box_motion import BoxState, master_reference, net_force_world_desired
+from capturecli.contact.feedforward import inertia_torques
 from capturecli.contact.impedance import (
     DiscreteImpedance,
     ImpedanceGains,
@@ -98,6 +99,8 @@ class CoordinatedController:
         self.avoid_limits = nq > TASK_DIMENSIONS
         self._q_min_ms, self._q_max_ms = self.q_min[self.order], self.q_max[self.order]
         self.q_cmd = np.array(q_cmd0_rad, dtype=float)
+        self.inertia_feedforward = c.inertia_feedforward
+        self._qd_prev: Array | None = None  # the previous period's commanded rates (the feedforward's qddot)
         self._data_cmd = arm_model.new_data()
         self._data_meas = arm_model.new_data()
 
@@ -165,5 +168,10 @@ class CoordinatedController:
         tau_ff[self.order[self.n_a:]] = J_b.T @ r.W_slave_d[k]
         q_start = self.q_cmd.copy()
         self.q_cmd = np.clip(q_start + self.dt * qd, self.q_min, self.q_max)
+        if self.inertia_feedforward:  # the arms' own inertia along the commanded motion (contact/feedforward.py)
+            qd_cmd = (self.q_cmd - q_start) / self.dt
+            qdd = np.zeros_like(qd_cmd) if self._qd_prev is None else (qd_cmd - self._qd_prev) / self.dt
+            tau_ff += inertia_torques(model, self._data_cmd, q_start, qd_cmd, qdd)
+            self._qd_prev = qd_cmd
         return ControlOutput(q_start, (self.q_cmd - q_start) / self.dt, F_r, F_rd, dx_now, e_a, e_r, tau_ff,
                              lift.dz_m)

@@ -89,6 +89,13 @@ def _add_shape(body: mujoco.MjsBody, obstacle: Obstacle) -> None:
         body.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[sh.radius_m, sh.length_m / 2, 0], **common)
 
 
+def object_solref(s: Scenario) -> tuple[float, float]:
+    """The palms' and the object's MuJoCo solref: the scenario's direct stiffness and damping
+    (simulation.object_contact), or the time-constant form CONTACT_SOLREF."""
+    c = s.simulation.object_contact
+    return CONTACT_SOLREF if c is None else (-c.stiffness_1_s2, -c.damping_1_s)
+
+
 def build_scene(
     s: Scenario, robot_margin_m: float = 0.0, edit_spec: Callable[[mujoco.MjSpec], None] | None = None,
     object_com_m: Array | None = None,
@@ -122,10 +129,11 @@ def build_scene(
             b.gravcomp = ROBOT_GRAVITY_COMPENSATION
     for j in spec.joints:
         j.actgravcomp = True
+    solref = object_solref(s)
     for g in spec.geoms:
         if g.name.endswith("_palm_plate"):
             g.friction = palm_friction
-            g.solref, g.solimp = list(CONTACT_SOLREF), list(CONTACT_SOLIMP)
+            g.solref, g.solimp = list(solref), list(CONTACT_SOLIMP)
         if robot_margin_m > 0.0:
             g.margin = robot_margin_m
 
@@ -150,7 +158,7 @@ def build_scene(
     obj.explicitinertial = True
     obj.add_geom(name="object", type=mujoco.mjtGeom.mjGEOM_BOX, size=[x / 2 for x in s.object.size_m],
                  contype=OBJECT_BIT, conaffinity=ENV_BIT | ROBOT_BIT, condim=4, friction=palm_friction,
-                 solref=list(CONTACT_SOLREF), solimp=list(CONTACT_SOLIMP), density=0.0,
+                 solref=list(solref), solimp=list(CONTACT_SOLIMP), density=0.0,
                  rgba=[0.75, 0.55, 0.3, 1])
 
     for o in s.obstacles:

@@ -98,6 +98,21 @@ class ControllerConfig(Model):
         "interface with bounded acceleration, like a UR5's speedj); 'hold' holds each command over the period "
         "(a staircase: the servo damping kicks the palms by kv dv at every control instant)",
     )
+    inertia_feedforward: bool = Field(
+        default=False,
+        description="add the arms' own inverse dynamics along the commanded motion (M(q) qddot + C(q, qdot) qdot, "
+        "contact/feedforward.py) to the servos' torque feedforward, so fast arms do not lag their commands by "
+        "the torque their own inertia needs (off: the paper's controller, eq 12-13 only)",
+    )
+
+
+class ObjectContact(Model):
+    """The object's contact stiffness and damping in MuJoCo's direct form (solref = [-stiffness, -damping]: the
+    constraint's reference acceleration a_ref = -damping v - stiffness r, per unit of the contact's effective
+    mass), for objects the default time-constant contacts let creep (docs/contact.md, Fig 8 on two UR10s)."""
+
+    stiffness_1_s2: Annotated[float, Field(ge=1e2, le=1e7)]
+    damping_1_s: Annotated[float, Field(ge=1.0, le=1e5)]
 
 
 class SimulationConfig(Model):
@@ -111,6 +126,10 @@ class SimulationConfig(Model):
         "controller.servo_command applies); 'imposed' placed on the commanded motion before every physics step "
         "(rigid arms, as a MATLAB + ADAMS co-simulation imposing the joint motions; contact/joint_drive.py)",
     )
+    object_contact: ObjectContact | None = Field(
+        default=None, description="the object's contacts (with the palms and the platform) with a stiffness and "
+        "damping of their own, MuJoCo's direct solref form; null: the project's time-constant form "
+        "(robot/scene.py CONTACT_SOLREF)")
     servo_stiffness_scale: Annotated[float, Field(gt=0.0, le=1000.0)] = Field(
         default=1.0,
         description="the joint servos' stiffness kp times this (their damping ratio kept): 1 is the UR5-like "

@@ -115,3 +115,17 @@ def test_a_listed_contact_without_a_force_row_pushes_nothing(default_scenario) -
     ref = _by_mj_contact_force(scene, d)
     for arm in scene.palm_geoms:
         np.testing.assert_allclose(ContactWrenches(scene)(d)[arm], ref[arm], atol=1e-9)
+
+
+def test_the_object_contact_stiffness_of_a_scenario_reaches_the_scene(default_scenario) -> None:
+    """simulation.object_contact sets the palms' and the object's solref in MuJoCo's direct form; without it they
+    keep the time-constant form."""
+    from capturecli.robot.scene import CONTACT_SOLREF
+
+    sim = type(default_scenario.simulation).model_validate(
+        {**default_scenario.simulation.model_dump(), "object_contact": {"stiffness_1_s2": 1e5, "damping_1_s": 1200.0}})
+    for s, want in ((default_scenario, CONTACT_SOLREF),
+                    (default_scenario.model_copy(update={"simulation": sim}), (-1e5, -1200.0))):
+        scene = build_scene(s)
+        for g in (*scene.palm_geoms.values(), int(scene.model.body_geomadr[scene.object_body])):
+            np.testing.assert_allclose(scene.model.geom_solref[g], want)

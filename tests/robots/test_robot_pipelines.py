@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from capturecli.artifacts.simulation_log import read_simulation_log
+from capturecli.robot.stage_model import dual_arm_of_robot_file
 from tests.helpers import SCENARIOS, run_cli
 
 TIAGO_ARM = [f"arm_{{side}}_{i}_joint" for i in range(1, 8)]
@@ -132,29 +133,29 @@ postcontact:
     assert plan["recheck"]["collisions"] == 0
 
 
-def test_fig8_on_two_ur10s_arrives_moving_holds_and_stops_the_box(tmp_path: Path) -> None:
-    """Issue 11's open case, as far as it goes (docs/contact.md, "The Fig 8 objects at 1 m/s on two UR10s"): 20 kg
-    at 1 m/s in zero gravity, every stage on ur10_pair. The plan arrives moving; the palms touch within the 50 mm/s
-    bound, hold the box to the end and stop it within the 1 m state limit, within every joint limit; the run
-    fails (exit 1) on the 2.5 mm tracking bound only."""
+def test_fig8_at_1_m_s_is_captured_by_two_ur10s(tmp_path: Path) -> None:
+    """Issue 11's acceptance for the Fig 8 objects (docs/contact.md, "The Fig 8 objects at 1 m/s on two UR10s"):
+    20 kg at 1 m/s (20 kg m/s) in zero gravity, every stage on ur10_pair. The plan arrives moving; the palms touch
+    within the 50 mm/s bound; the box is held, tracked within 2.5 mm in post-contact, stopped within the 1 m state
+    limit and brought to rest at its goal; no joint speed or torque limit is reached."""
     out = tmp_path / "out"
     r = run_cli("run", str(SCENARIOS / "paper_fig8_f20_s1_e2e.yaml"), "-o", str(out))
-    assert r.returncode == 1, r.stderr
-    assert "strays" in r.stderr and "success allows 2.5 mm" in r.stderr
-    plan = _stage(_summary(out), "plan-precontact")["summary"]
+    assert r.returncode == 0, r.stderr
+    summary = _summary(out)
+    plan = _stage(summary, "plan-precontact")["summary"]
     assert plan["arrival"]["mode"] == "moving"
     assert plan["recheck"]["collisions"] == 0 and plan["recheck"]["below_clearance"] == 0
-    r = run_cli("inspect", str(out / "sim.mcap"), "--json")
-    assert r.returncode == 0, r.stderr
-    sim = json.loads(r.stdout)["summary"]
-    assert sim["failure_kind"] == "tracking" and sim["held_at_end"] and sim["completed"]
+    sim = _stage(summary, "simulate-contact")["summary"]
+    assert sim["success"] and sim["held_at_end"] and sim["completed"]
+    assert sim["max_box_tracking_error_post_mm"] <= 2.5  # 2.07 mm measured
     assert max(sim["touch_speed_left_m_s"], sim["touch_speed_right_m_s"]) <= 0.05
     assert sim["arm_check"]["feasible"] and not sim["arm_check"]["violations"]
     assert max(v["ratio"] for v in sim["arm_check"]["peak_speed_ratio"].values()) < 1.0
     assert max(v["ratio"] for v in sim["arm_check"]["peak_torque_ratio"].values()) < 1.0
-    assert sim["max_box_tracking_error_post_mm"] < 10.0  # 5.9 mm measured (docs/contact.md)
     log, _ = read_simulation_log(out / "sim.mcap")
+    arms = dual_arm_of_robot_file("ur10_pair")
+    assert (np.abs(log.qd_rad_s) <= arms.limits.velocity_max_rad_s).all()  # in simulation too
     post = log.t_s >= 10.5
     x_rel_m = log.box_position_m[post, 0] - np.asarray(sim["frame_P_origin_world_m"])[0]
     assert x_rel_m.max() <= 1.0  # stopped within the state limit (0.89 m planned)
-    assert abs(log.box_twist[-1, 0]) < 0.01 and abs(x_rel_m[-1]) < 0.01  # at rest at the goal, 1 cm
+    assert np.linalg.norm(log.box_twist[-1, :3]) < 0.01 and sim["final_box_position_error_mm"] < 5.0

@@ -1,8 +1,7 @@
-# Paper Fig 8's seven (force limit, state limit) cases end to end on ur10_pair (issue 11, open): 20 kg at 1 m/s
-# in zero gravity, every stage. Measured (2026-12-22): the three cases the optimisation proves infeasible
-# (10 N and 11 N at 1 m, 30 N at 0.4 m) exit 3 at optimise-postcontact; the other four plan, touch within the
-# 50 mm/s bound, hold the box and stop it within the state limit, and fail the 2.5 mm tracking bound
-# (4.7-6.1 mm; the palms' vibration while friction brakes: paper_fig8_f20_s1_e2e.yaml).
+# Paper Fig 8's seven (force limit, state limit) cases end to end on ur10_pair (issue 11): 20 kg at 1 m/s in zero
+# gravity, every stage. Measured (2026-12-22): the three cases the optimisation proves infeasible (10 N and 11 N at
+# 1 m, 30 N at 0.4 m) exit 3 at optimise-postcontact; the other four are captured (post-contact tracking 2.05-2.15
+# mm, touch 16-26 mm/s; docs/contact.md, "The Fig 8 objects at 1 m/s on two UR10s"). About 30 s.
 #   capture sweep sweeps/paper_fig8_e2e.yaml -o out/fig8_e2e
 name: paper_fig8_e2e
 description: The paper's seven V-B cases with the arms in the loop (two UR10s).

@@ -1,0 +1,48 @@
+"""The computed-torque feedforward (contact/feedforward.py) is the arms' inverse dynamics without gravity: against
+MuJoCo's own inverse dynamics (mj_inverse) of the same robot in a gravity-free scene, for both shipped UR pairs;
+and the controller adds it only when asked (controller.inertia_feedforward)."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from capturecli.contact.feedforward import inertia_torques
+from capturecli.robot.model import load_dual_arm
+from capturecli.robot.scene import build_scene
+from capturecli.scenario import load_scenario
+from tests.helpers import SCENARIOS
+
+RNG = np.random.default_rng(7)
+
+
+@pytest.mark.parametrize("robot", ["dual_ur5", "ur10_pair"])
+def test_inertia_torques_are_mujocos_inverse_dynamics(robot: str) -> None:
+    s = load_scenario(SCENARIOS / ("paper_fig8_f20_s1.yaml" if robot == "dual_ur5" else "paper_fig8_f20_s1_e2e.yaml"))
+    assert not s.postcontact.gravity  # the scene without gravity: MuJoCo's inverse dynamics has none either
+    arms, scene = load_dual_arm(s.robot), build_scene(s)
+    m, d = scene.model, scene.new_data()
+    assert np.allclose(m.opt.gravity, 0.0)
+    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONSTRAINT  # random postures collide: no contact forces
+    data = arms.new_data()
+    for _ in range(10):
+        q = RNG.uniform(-np.pi, np.pi, arms.nq)
+        qd, qdd = RNG.uniform(-2.0, 2.0, arms.nq), RNG.uniform(-5.0, 5.0, arms.nq)
+        d.qpos[scene.robot_qpos], d.qvel[:], d.qacc[:] = q, 0.0, 0.0
+        d.qvel[scene.robot_dof], d.qacc[scene.robot_dof] = qd, qdd
+        mujoco.mj_inverse(m, d)
+        np.testing.assert_allclose(inertia_torques(arms.model, data, q, qd, qdd), d.qfrc_inverse[scene.robot_dof],
+                                   rtol=1e-9, atol=1e-8)
+
+
+def test_the_feedforward_is_zero_at_rest_and_linear_in_the_acceleration() -> None:
+    s = load_scenario(SCENARIOS / "paper_fig8_f20_s1_e2e.yaml")
+    arms = load_dual_arm(s.robot)
+    data = arms.new_data()
+    q = RNG.uniform(-np.pi, np.pi, arms.nq)
+    zero = np.zeros(arms.nq)
+    np.testing.assert_allclose(inertia_torques(arms.model, data, q, zero, zero), 0.0, atol=1e-12)
+    qdd = RNG.uniform(-5.0, 5.0, arms.nq)
+    np.testing.assert_allclose(inertia_torques(arms.model, data, q, zero, 2.0 * qdd),
+                               2.0 * inertia_torques(arms.model, data, q, zero, qdd), rtol=1e-12, atol=1e-12)
