@@ -104,8 +104,7 @@ class SceneChecker:
         gb = np.array([probe.model.geom(pairs[k].geom_b).id for k in sp], dtype=int)
         self._spheres = (sp, ga, gb, probe.model.geom_rbound[ga] + probe.model.geom_rbound[gb]
                          + self.clearance_m[sp] + self.tolerance_m)  # (pairs, geom a, geom b, radii + offset)
-        self._sphere_slot = np.full(len(pairs), -1, dtype=int)  # pair -> its index in self._spheres, or -1
-        self._sphere_slot[sp] = np.arange(sp.size)
+        self._far_spheres_m = self.far_slack_m[sp]
 
         def own_pairs(spec: mujoco.MjSpec) -> None:
             for g in spec.geoms:
@@ -133,6 +132,7 @@ class SceneChecker:
             raise RuntimeError("the checking model's pairs are not the policy's")  # pragma: no cover
         self._model_pair = np.argsort(policy_of)
         self._margin_full = m.pair_margin.copy()
+        self._pair_margin = m.pair_margin  # a view of the model's margins (the model lives as long as this)
         self._margin_valid = np.minimum(valid_at[policy_of] + VALIDITY_MARGIN_M, self._margin_full)
         self._key_weights = np.array([m.ngeom, 1], dtype=np.int32)  # contact geoms (c, 2) @ this: that index
         self._offset = self.clearance_m + self.tolerance_m
@@ -248,49 +248,54 @@ class SceneChecker:
         means that one was found). With pairs (indices), only those columns are returned (stop_below still looks
         at every pair).
 
-        The planner calls this for one to a few states at a time, tens of thousands of times per plan, so the
-        per-state loop does only what must follow each MuJoCo pass (copy the contacts, the stop test) and the
+        The planner calls this for one to a few tens of states at a time, tens of thousands of times per plan, so
+        the per-state loop does only what must follow each MuJoCo pass (keep the contacts, the stop test) and the
         rest is done once per call on all states together (measured: 185 us for one state before, bench/README.md)."""
         t = np.atleast_1d(t)
-        n = t.shape[0]
         # A state is surely valid if its closest contact keeps the largest valid distance of any pair, surely
         # not if it keeps less than the smallest; only in between are its contacts' pairs looked up.
-        lo, hi = self._valid_range
         if stop_below is None:  # never stop: no state is below the lowest slack
-            lo, stop = -np.inf, -np.inf
+            lo = hi = stop = -np.inf
         else:
-            stop = stop_below
+            (lo, hi), stop = self._valid_range, stop_below
         qpos, mpos, mquat = self._stack(np.atleast_2d(q), t)
-        m = self.model
         # With pairs, the other pairs need only tell whether a state is valid: their margins are cut for the pass,
         # and their columns are not returned (on penetrating states MuJoCo's cylinder distances then come out
         # smaller, never larger, than with the whole margin: safe for the stop test, not to be read as slacks).
-        if pairs is not None:
-            margin = self._margin_valid.copy()
-            j = self._model_pair[pairs]
-            margin[j] = self._margin_full[j]
-            m.pair_margin[:] = margin
-            try:
-                return self._slacks(qpos, mpos, mquat, n, stop, lo, hi, pairs)
-            finally:
-                m.pair_margin[:] = self._margin_full
-        return self._slacks(qpos, mpos, mquat, n, stop, lo, hi, pairs)
+        if pairs is None:
+            return self._assemble(*self._slacks(qpos, mpos, mquat, stop, lo, hi), pairs)
+        margin = self._pair_margin
+        j = self._model_pair[pairs]
+        margin[:] = self._margin_valid
+        margin[j] = self._margin_full[j]
+        try:
+            return self._assemble(*self._slacks(qpos, mpos, mquat, stop, lo, hi), pairs)
+        finally:
+            margin[:] = self._margin_full
 
-    def _slacks(self, qpos: Array, mpos: Array, mquat: Array | None, n: int, stop: float, lo: float, hi: float,
-                pairs: Array | None) -> Array:
-        """`slacks` on the stacked states (qpos, mocap positions and quaternions), with the pass's margins set."""
+    def _slacks(self, qpos: Array, mpos: Array, mquat: Array | None, stop: float, lo: float, hi: float
+                ) -> tuple[Array | None, list[int], list[float], list[Array]]:
+        """The collision passes of `slacks` on the stacked states (qpos, mocap positions and quaternions), with
+        the pass's margins set, up to the first state below `stop`: the geom positions (states, ngeom, 3) if a
+        pair has a bounding-spheres slack, and per state kept, its number of contacts; all their distances (m)
+        and geom pairs.
+
+        The contacts' distances are read as one list per state: its smallest, and the running list of all, are
+        then Python's (measured: 0.6 us against 1.3 us for numpy's reduction of 16 distances, and every state
+        needs one)."""
         d, m = self.data, self.model
+        n = qpos.shape[0]
         counts: list[int] = []
-        dists: list[Array] = []
+        dists: list[float] = []
         geoms: list[Array] = []
-        spheres = self._sphere_columns(pairs)
-        xpos = np.empty((n, m.ngeom, 3)) if spheres is not None else None
+        xpos = np.empty((n, m.ngeom, 3)) if self._spheres[0].size else None
         pair_key, offset, key_weights = self._pair_key, self._offset, self._key_weights
         kinematics, collision, smallest = mujoco.mj_kinematics, mujoco.mj_collision, np.minimum.reduce
         d_qpos, d_mpos, d_mquat = d.qpos, d.mocap_pos, d.mocap_quat
         obstacles = mpos.shape[1] > 0
         if obstacles:
             d_mquat[:] = self._mocap_quat
+        ran = n
         for i in range(n):
             d_qpos[:] = qpos[i]
             if obstacles:
@@ -299,34 +304,21 @@ class SceneChecker:
                     d_mquat[:] = mquat[i]
             kinematics(m, d)
             collision(m, d)
-            self.checks += 1
             if xpos is not None:
                 xpos[i] = d.geom_xpos
-            c = d.ncon
-            counts.append(c)
-            if c:
-                con = d.contact
-                dist = con.dist[:c].copy()
-                geom = con.geom[:c].copy()
-                closest = smallest(dist)
-                if closest < lo or (closest < hi and smallest(dist - offset[pair_key[geom @ key_weights]]) < stop):
-                    n = i
-                    counts.pop()
+            con = d.contact  # its arrays hold the pass's contacts (ncon)
+            dist = con.dist.tolist()
+            if dist:
+                closest = min(dist)
+                if closest < hi and (closest < lo or smallest(con.dist - offset[pair_key[con.geom @ key_weights]])
+                                     < stop):
+                    ran = i + 1
                     break
-                dists.append(dist), geoms.append(geom)
-        return self._assemble(n, xpos, spheres, counts, dists, geoms, pairs)
-
-    def _sphere_columns(self, pairs: Array | None) -> tuple[Array, Array] | None:
-        """Of the columns `slacks` returns (every pair, or `pairs`): those whose pair has a bounding-spheres slack
-        and each one's index in self._spheres; None if there are none (no geom positions needed)."""
-        sp = self._spheres[0]
-        if not sp.size:
-            return None
-        if pairs is None:
-            return sp, np.arange(sp.size)
-        slot = self._sphere_slot[pairs]
-        columns = np.flatnonzero(slot >= 0)
-        return (columns, slot[columns]) if columns.size else None
+                dists += dist
+                geoms.append(con.geom.copy())
+            counts.append(len(dist))
+        self.checks += ran
+        return xpos, counts, dists, geoms
 
     def _pass_one(self, q: Array, t: float) -> mujoco.MjData:
         """MuJoCo's collision pass of one state (q (nq,) rad, t s), writing only what changes: the robot's joints
@@ -362,53 +354,49 @@ class SceneChecker:
         d = self._pass_one(q, t)
         out = self.far_slack_m.copy()
         sp, a, b, radii = self._spheres
-        if sp.size:
+        if sp.size:  # as in `_assemble`
             x = d.geom_xpos
-            gap = x[a] - x[b]
-            out[sp] = np.maximum(out[sp], np.sqrt(np.add.reduce(gap * gap, axis=1)) - radii)
-        c = d.ncon
-        if c:
-            con = d.contact
-            dist = con.dist[:c]
+            gap = x.take(a, axis=0) - x.take(b, axis=0)
+            sq = gap * gap
+            out[sp] = np.maximum(self._far_spheres_m, np.sqrt(sq[:, 0] + sq[:, 1] + sq[:, 2]) - radii)
+        con = d.contact  # its arrays hold the pass's contacts (ncon)
+        dist = con.dist
+        if dist.shape[0]:
             lo, hi = self._valid_range
-            closest = dist.min()
+            closest = min(dist.tolist())  # as in `_slacks`
             if closest < lo:
                 return None
-            k = self._pair_key[con.geom[:c] @ self._key_weights]
+            k = self._pair_key[con.geom @ self._key_weights]
             value = dist - self._offset[k]
             if closest < hi and value.min() < stop_below:
                 return None
             np.minimum.at(out, k, value)
         return out
 
-    def _assemble(self, n: int, xpos: Array | None, spheres: tuple[Array, Array] | None, counts: list[int],
-                  dists: list[Array], geoms: list[Array], pairs: Array | None) -> Array:
-        """The slacks (n, columns) of `slacks` from its states' contacts (per state: how many, their distances
-        and geom pairs) and geom positions; only the returned columns (every pair, or `pairs`) are computed."""
-        far = self.far_slack_m if pairs is None else self.far_slack_m[pairs]
-        out = np.empty((n, far.shape[0]))
-        if not n:
-            return out
-        out[:] = far
-        if xpos is not None and spheres is not None:
-            columns, slot = spheres
-            _, a, b, radii = self._spheres
-            gap = xpos[:n, a[slot]] - xpos[:n, b[slot]]
-            out[:, columns] = np.maximum(out[:, columns], np.sqrt(np.add.reduce(gap * gap, axis=2)) - radii[slot])
+    def _assemble(self, xpos: Array | None, counts: list[int], dists: list[float], geoms: list[Array],
+                  pairs: Array | None) -> Array:
+        """The slacks (states kept, columns) of `slacks` from what `_slacks` kept (the geom positions, per state its
+        number of contacts, their distances and geom pairs): every pair's, then only the returned columns (every
+        pair, or `pairs`)."""
+        n = len(counts)
+        n_pairs = self.far_slack_m.shape[0]
+        out = np.empty((n, n_pairs))
+        out[:] = self.far_slack_m
+        if n and xpos is not None:
+            # take, and the squares added coordinate by coordinate, are the same arithmetic as fancy indexing and a
+            # reduction over the last axis, 2.7x and 1.6x faster on (13 states, 20 pairs) (bench/README.md).
+            sp, a, b, radii = self._spheres
+            gap = xpos[:n].take(a, axis=1) - xpos[:n].take(b, axis=1)
+            sq = gap * gap
+            out[:, sp] = np.maximum(self._far_spheres_m, np.sqrt(sq[..., 0] + sq[..., 1] + sq[..., 2]) - radii)
         if dists:
             # A reported contact is closer than its pair's margin, so its slack is below the far slack and the
-            # spheres' gap (a lower bound of the same distance): each pair's closest contact is its slack.
+            # spheres' gap (a lower bound of the same distance): each pair's closest contact is its slack. (On
+            # flat indices: minimum.at with a tuple index costs 4x more.)
             k = self._pair_key[np.concatenate(geoms) @ self._key_weights]
-            value = np.concatenate(dists) - self._offset[k]
-            rows = np.repeat(np.arange(len(counts)), counts)
-            if pairs is not None:  # the contacts of the returned columns, in their column
-                column_of = np.full(len(self._offset), -1)
-                column_of[pairs] = np.arange(len(pairs))
-                k = column_of[k]
-                kept = k >= 0
-                rows, k, value = rows[kept], k[kept], value[kept]
-            np.minimum.at(out, (rows, k), value)
-        return out
+            flat = np.repeat(np.arange(0, n * n_pairs, n_pairs), counts) + k
+            np.minimum.at(out.ravel(), flat, np.fromiter(dists, float, len(dists)) - self._offset[k])
+        return out if pairs is None else out.take(pairs, axis=1)
 
     def _slack_of(self, dist: Array, geom: Array) -> Array:
         return dist - self._offset[self._pair_of[geom[:, 0], geom[:, 1]]]
