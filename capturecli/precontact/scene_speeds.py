@@ -20,6 +20,8 @@ import numpy as np
 from capturecli.scenario.motion import ConstantVelocityMotion, Motion, WaypointMotion
 from capturecli.spatial import Array
 
+_largest = np.maximum.reduce
+
 if TYPE_CHECKING:
     from capturecli.robot.scene import MjScene
     from capturecli.scenario.models import Scenario
@@ -77,7 +79,7 @@ class SceneSpeeds:
             return self._table[0]
         i0 = bisect.bisect_right(self._breaks_list, t0_s)
         i1 = bisect.bisect_left(self._breaks_list, t1_s)
-        return self._table[i0] if i1 <= i0 else self._table[i0:i1 + 1].max(axis=0)
+        return self._table[i0] if i1 <= i0 else _largest(self._table[i0:i1 + 1], axis=0)
 
     def for_pairs(self, pair_body: Array) -> SceneSpeeds:
         """The same bounds indexed by pair: column k is the bound of pair k's body (0 for geoms that never move
@@ -85,7 +87,8 @@ class SceneSpeeds:
         out = object.__new__(SceneSpeeds)
         out.names = [f"pair {k}" for k in range(len(pair_body))]
         out._breaks, out._breaks_list, out.constant = self._breaks, self._breaks_list, self.constant
-        out._table = np.column_stack([self._table, np.zeros(len(self._table))])[:, pair_body]
+        # C order: the window's reduction over rows of the Fortran-ordered column_stack cost 13 us, 2 us in C order.
+        out._table = np.ascontiguousarray(np.column_stack([self._table, np.zeros(len(self._table))])[:, pair_body])
         return out
 
     def body_max_m_s(self) -> Array:

@@ -72,7 +72,8 @@ class SceneTrack:
             fixed = self._intercept[0] + t[:, None, None] * self._slope[0]
         else:
             k = np.searchsorted(self._inner, t, side="right")  # the grid interval of each instant, clipped to [0, T]
-            fixed = self._intercept[k] + t[:, None, None] * self._slope[k]
+            # (take: the same rows as fancy indexing, 1.4 against 0.4 us for 13 instants; the checker's hot path)
+            fixed = self._intercept.take(k, axis=0) + t[:, None, None] * self._slope.take(k, axis=0)
         if not self.turning:  # the planner's hot path: no copy
             return fixed
         p = np.empty((len(t), len(self._bodies), 3))
