@@ -193,6 +193,12 @@ def _run_locked(s: Scenario, out: Path, stages: Sequence[str], options: RunOptio
             produced[stage] = None
             continue
         inputs = [produced[r] for r in STAGES[:STAGES.index(stage)]] if stage == "replay" else []
+        if stage == "replay" and not any(inputs):  # every earlier stage failed: there is nothing to replay
+            outcomes.append(StageOutcome(stage, "skipped", "no earlier stage left an artifact to replay", 0.0,
+                                         None, {}))
+            _discard(out, stage, manifest)
+            produced[stage] = None
+            continue
         try:
             digests = {p.name: content_digest(p)
                        for p in ([produced[r] for r in REQUIRES.get(stage, ())] + inputs) if p}

@@ -43,6 +43,16 @@ def test_infeasible_and_unreachable_are_recorded_not_raised(tmp_path: Path) -> N
     assert not (tmp_path / "post.mcap").exists() and not (tmp_path / "sim.mcap").exists()
 
 
+def test_replay_is_skipped_when_no_stage_left_an_artifact(tmp_path: Path) -> None:
+    """Every stage before it failed: replay has nothing to show and says so; the run exits 1 (a stage failed), not
+    2 (bad input, which the user did not give)."""
+    out = run_stages(load_scenario(SCENARIOS / "paper_fig8_f10_s1.yaml"), tmp_path)
+    assert [o.status for o in out] == ["infeasible", "failed", "skipped", "skipped"]
+    assert out[3].message == "no earlier stage left an artifact to replay"
+    r = run_cli("run", str(SCENARIOS / "paper_fig8_f10_s1.yaml"), "-o", str(tmp_path / "cli"))
+    assert r.returncode == 1 and "bad input" not in r.stderr and "Traceback" not in r.stderr
+
+
 def test_cli_run_exit_codes_and_table(tmp_path: Path) -> None:
     r = run_cli("run", str(SCENARIOS / "paper_fig8_f10_s1.yaml"), "--out", str(tmp_path / "vb"),
                 "--stage", "optimise-postcontact")

@@ -2,7 +2,7 @@
 MJCF generator (capturecli/robot/mjcf.py) with the UR10's data (capturecli/robot/ur10.py).
 
 The layout is the large-momentum one of ur10_pair.yaml: two UR10s on 0.5 m pedestals facing each other across
-an object's path, 1.1 m apart (bases at y = -0.1 and y = 1.0 m; the path along x at y = 0.45 m, z = 0.6 m).
+an object's path, 1.7 m apart (bases at y = -0.4 and y = 1.3 m; the path along x at y = 0.45 m, z = 0.6 m).
 As for the dual UR5, the palm sites and plates are left out: the robot file's palm section adds them.
 tests/robots/test_shipped.py checks that the file is current.
 

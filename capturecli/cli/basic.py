@@ -83,11 +83,15 @@ def scenario_table(s: Scenario) -> Table:
               f"naive impulse: {pc.naive_impulse}")
     t.add_row("controller", f"period {s.controller.period_s * 1e3:g} ms; impedance M "
               f"{fmt_vec(s.controller.impedance.mass)} B {fmt_vec(s.controller.impedance.damping)} "
-              f"K {fmt_vec(s.controller.impedance.stiffness)}")
+              f"K {fmt_vec(s.controller.impedance.stiffness)}"
+              + ("; the arms' inverse dynamics fed forward" if s.controller.inertia_feedforward else ""))
     sim = s.simulation
     drive = ("joint motion imposed" if sim.joint_drive == "imposed" else
              f"joint servos kp x {sim.servo_stiffness_scale:g}, commands {s.controller.servo_command}")
-    t.add_row("simulation", f"timestep {sim.timestep_s * 1e3:g} ms, {drive}, seed {s.seed}")
+    oc = sim.object_contact
+    contacts = ("" if oc is None else
+                f", object contacts stiffness {oc.stiffness_1_s2:g} 1/s^2, damping {oc.damping_1_s:g} 1/s")
+    t.add_row("simulation", f"timestep {sim.timestep_s * 1e3:g} ms, {drive}{contacts}, seed {s.seed}")
     _closed_loop_rows(t, s)
     t.add_row("hash", scenario_hash(s)[:16])
     return t

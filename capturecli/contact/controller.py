@@ -54,7 +54,9 @@ class ControlOutput(NamedTuple):
     dx_r: Array  # (6,) impedance offset of the relative pose, frame a
     master_error: Array  # (6,) master palm pose error [m; rad], commanded angles, in the palm frame
     relative_error: Array  # (6,) relative pose error vs x_rd + dx_r, commanded angles, frame a
-    tau_ff_nm: Array  # (nq,) joint torques of the desired palm wrenches (eq 12-13), left, right
+    # (nq,) feedforward joint torques, left, right: the desired palm wrenches' (eq 12-13), with
+    # controller.inertia_feedforward also the arms' own inverse dynamics (contact/feedforward.py)
+    tau_ff_nm: Array
     lift_offset_m: float  # the load-transfer offset of the master reference along world z (load_transfer.py)
 
 

@@ -2,7 +2,7 @@
 
 Kinematics, masses, centres of mass, inertias (cylinders of radius 0.075 m along each link's z axis) and
 the position, speed and effort limits are those of ur_description's `ur10_robot.urdf` (the file
-example-robot-data ships; tests/robot/test_ur10.py compares them). Not in the URDF, chosen as the UR5's
+example-robot-data ships; tests/robots/test_ur10_pair.py compares them). Not in the URDF, chosen as the UR5's
 (ur5.py): the planning acceleration limits, the drives' armature (twice the UR5's on the size-4 base and
 shoulder drives) and the servo stiffness (effort / 0.025 rad on the base, shoulder and elbow, effort /
 0.035 rad and effort / 0.07 rad on the wrists, as the UR5's). Collision capsules follow the UR10's

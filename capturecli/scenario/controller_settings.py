@@ -100,16 +100,19 @@ class ControllerConfig(Model):
     )
     inertia_feedforward: bool = Field(
         default=False,
-        description="add the arms' own inverse dynamics along the commanded motion (M(q) qddot + C(q, qdot) qdot, "
-        "contact/feedforward.py) to the servos' torque feedforward, so fast arms do not lag their commands by "
-        "the torque their own inertia needs (off: the paper's controller, eq 12-13 only)",
+        description="in the contact and post-contact phases, add the arms' own inverse dynamics along the commanded "
+        "motion (M(q) qddot + C(q, qdot) qdot, contact/feedforward.py) to the servos' torque feedforward, so fast "
+        "arms do not lag their commands by the torque their own inertia needs (off: the paper's controller, eq "
+        "12-13 only; no effect with simulation.joint_drive: imposed, which takes no torques)",
     )
 
 
 class ObjectContact(Model):
     """The object's contact stiffness and damping in MuJoCo's direct form (solref = [-stiffness, -damping]: the
-    constraint's reference acceleration a_ref = -damping v - stiffness r, per unit of the contact's effective
-    mass), for objects the default time-constant contacts let creep (docs/contact.md, Fig 8 on two UR10s)."""
+    constraint's reference acceleration a_ref = -(damping v + stiffness d(r) r) / dmax, per unit of the contact's
+    effective mass, d the impedance of solimp), for objects the default time-constant contacts let creep
+    (docs/contact.md, Fig 8 on two UR10s). Set on the palms and the object, so MuJoCo uses it for every contact of
+    either: the object's with the palms, the platform, the floor and the arms, and the palms' with obstacles."""
 
     stiffness_1_s2: Annotated[float, Field(ge=1e2, le=1e7)]
     damping_1_s: Annotated[float, Field(ge=1.0, le=1e5)]
@@ -127,9 +130,9 @@ class SimulationConfig(Model):
         "(rigid arms, as a MATLAB + ADAMS co-simulation imposing the joint motions; contact/joint_drive.py)",
     )
     object_contact: ObjectContact | None = Field(
-        default=None, description="the object's contacts (with the palms and the platform) with a stiffness and "
-        "damping of their own, MuJoCo's direct solref form; null: the project's time-constant form "
-        "(robot/scene.py CONTACT_SOLREF)")
+        default=None, description="the object's and the palms' contacts (with each other, the platform, the floor, "
+        "the arms, obstacles) with a stiffness and damping of their own, MuJoCo's direct solref form; null: the "
+        "project's time-constant form (robot/scene.py CONTACT_SOLREF)")
     servo_stiffness_scale: Annotated[float, Field(gt=0.0, le=1000.0)] = Field(
         default=1.0,
         description="the joint servos' stiffness kp times this (their damping ratio kept): 1 is the UR5-like "

@@ -1,8 +1,9 @@
 name: ur10_pair
 description: >-
-  Two UR10 arms (1.3 m reach) on 0.5 m pedestals facing each other across an object's path, 1.1 m apart
-  (bases at y = -0.1 m and y = 1.0 m, the right one turned half a turn): the large-momentum layout, where
-  a box riding along x at y = 0.45 m stays within both arms' reach over about 2 m of its path. Each arm has
+  Two UR10 arms (1.3 m reach) on 0.5 m pedestals facing each other across an object's path, 1.7 m apart
+  (bases at y = -0.4 m and y = 1.3 m, the right one turned half a turn): the large-momentum layout, where
+  a 0.2 m wide box riding along x at y = 0.45 m has its side faces 0.75 m from the base axes and stays within
+  both arms' reach over about 2 m of its path. Each arm has
   a force/torque sensor and a flat round palm on its flange, as the dual UR5. The model file is the
   project's own MJCF (tools/derive_ur10_pair.py writes it from capturecli/robot/mjcf.py and the UR10 data
   of capturecli/robot/ur10.py); every joint is an arm joint.

@@ -1,8 +1,8 @@
 # Issue 11: paper Fig 8's (20 N, 1 m) case end to end with the arms in the loop, 20 kg at 1 m/s (20 kg m/s) in zero
 # gravity. The dual UR5 cannot do it (the box travels about 1.5 m during the capture; the UR5 pair's common reach
 # along a path is about 0.5 m), so this runs on ur10_pair: two UR10s facing each other across the path
-# (capturecli/data/robots/ur10_pair.yaml). The object floats free (platform.solid: false), its path 0.75 m from each
-# palm's base axis: at 1 m/s the shoulder pans need 74 % of their 2.16 rad/s; nearer bases need more than 100 %.
+# (capturecli/data/robots/ur10_pair.yaml). The object floats free (platform.solid: false), its side faces 0.75 m
+# from the base axes: at 1 m/s the shoulder pans need 74 % of their 2.16 rad/s; nearer bases need more than 100 %.
 # Timeline, forced by the arms' reach (about +-1 m along the path): at T = 10 s the box is at x = -0.55 m; the
 # moving arrival's ride (0.8 s, chosen by the ladder) starts the palms at x = -0.95 m; a 0.5 s contact phase
 # (0.28 s approach from a 3 cm standoff, 0.15 s squeeze ramp, 0.05 s load transfer) ends with the box at
