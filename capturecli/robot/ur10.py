@@ -34,7 +34,6 @@ LINKS: tuple[LinkData, ...] = (
 )
 
 UR10 = UrArm(
-    model="UR10",
     links=LINKS,
     base_mass_kg=4.0,
     base_diag_inertia_kg_m2=(0.0061063308908, 0.0061063308908, 0.01125),

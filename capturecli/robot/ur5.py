@@ -13,11 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from capturecli.robot.ur_arm import JOINT_NAMES, LinkData, UrArm
+from capturecli.robot.ur_arm import JOINT_NAMES as JOINT_NAMES  # the UR arms' joint names, read as ur5.JOINT_NAMES
+from capturecli.robot.ur_arm import LinkData, UrArm
 
-__all__ = ["JOINT_NAMES", "LinkData", "UR5"]
-
-N_JOINTS = 6
 HALF_PI = np.pi / 2
 
 
@@ -64,7 +62,7 @@ CAPSULES = {
 SERVO_KP = (6000.0, 6000.0, 4000.0, 800.0, 800.0, 400.0)  # N m / rad
 
 UR5 = UrArm(
-    model="UR5", links=LINKS, base_mass_kg=BASE_MASS_KG, base_diag_inertia_kg_m2=(0.0044, 0.0044, 0.0072),
+    links=LINKS, base_mass_kg=BASE_MASS_KG, base_diag_inertia_kg_m2=(0.0044, 0.0044, 0.0072),
     base_radius_m=0.075, base_height_m=0.086, tool0_xyz_m=TOOL0_XYZ_M, tool0_rpy_rad=TOOL0_RPY_RAD,
     capsules=CAPSULES, position_min_rad=POSITION_MIN_RAD, position_max_rad=POSITION_MAX_RAD,
     velocity_max_rad_s=VELOCITY_MAX_RAD_S, acceleration_max_rad_s2=ACCELERATION_MAX_RAD_S2,

@@ -40,7 +40,6 @@ class LinkData(NamedTuple):
 class UrArm(NamedTuple):
     """Everything the MJCF generator needs of one UR arm (lengths m, masses kg, angles rad)."""
 
-    model: str  # "UR5", "UR10"
     links: tuple[LinkData, ...]
     base_mass_kg: float
     base_diag_inertia_kg_m2: Vec3
